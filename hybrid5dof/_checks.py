@@ -1,0 +1,78 @@
+"""Input checks shared by the public functions (shapes, types, finiteness)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import InvalidInput
+
+__all__ = ["as_batch", "as_vector", "as_matrix", "as_finite_float"]
+
+
+def _as_float_array(value: Any, name: str) -> NDArray[np.float64]:
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"{name} must be numeric, got {value!r}") from exc
+    return array
+
+
+def _require_finite(array: NDArray[np.float64], name: str) -> None:
+    if not np.all(np.isfinite(array)):
+        bad = np.argwhere(~np.isfinite(array))
+        where = tuple(int(i) for i in bad[0])
+        raise InvalidInput(
+            f"{name} must be finite; entry {where} is {array[where]!r} (NaN and inf are refused)"
+        )
+
+
+def as_finite_float(value: Any, name: str) -> float:
+    """Return ``value`` as a finite Python float or raise :class:`InvalidInput`."""
+    array = _as_float_array(value, name)
+    if array.shape != ():
+        raise InvalidInput(f"{name} must be a scalar, got shape {array.shape}")
+    _require_finite(array.reshape(1), name)
+    return float(array)
+
+
+def as_vector(value: Any, size: int, name: str = "q") -> NDArray[np.float64]:
+    """Return ``value`` as a finite float vector of shape ``(size,)``.
+
+    Raises:
+        InvalidInput: wrong shape, non-numeric entries, NaN or inf.
+    """
+    array = _as_float_array(value, name)
+    if array.shape != (size,):
+        raise InvalidInput(f"{name} must have shape ({size},), got shape {array.shape}")
+    _require_finite(array, name)
+    return array
+
+
+def as_batch(value: Any, size: int, name: str = "q") -> tuple[NDArray[np.float64], bool]:
+    """Return ``value`` as an ``(N, size)`` finite array and whether it was batched.
+
+    A single vector of shape ``(size,)`` becomes ``(1, size)`` with ``False``.
+
+    Raises:
+        InvalidInput: wrong shape, non-numeric entries, NaN or inf.
+    """
+    array = _as_float_array(value, name)
+    if array.ndim == 1 and array.shape == (size,):
+        _require_finite(array, name)
+        return array.reshape(1, size), False
+    if array.ndim == 2 and array.shape[1] == size:
+        _require_finite(array, name)
+        return array, True
+    raise InvalidInput(f"{name} must have shape ({size},) or (N, {size}), got shape {array.shape}")
+
+
+def as_matrix(value: Any, shape: tuple[int, ...], name: str) -> NDArray[np.float64]:
+    """Return ``value`` as a finite float array of exactly ``shape``."""
+    array = _as_float_array(value, name)
+    if array.shape != shape:
+        raise InvalidInput(f"{name} must have shape {shape}, got shape {array.shape}")
+    _require_finite(array, name)
+    return array

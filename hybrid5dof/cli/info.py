@@ -1,0 +1,67 @@
+"""``hybrid5dof info``: the model summary and the tool pose at a configuration."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = ["register", "summary"]
+
+
+def summary(q: Any = None) -> dict[str, Any]:
+    """Model summary of the reference robot and its tool pose at ``q`` (zeros by default), SI."""
+    from ..robot import load
+
+    robot = load()
+    q = np.zeros(robot.nq) if q is None else robot.check_q(q)
+    pose = robot.fk(q)
+    p = robot.params
+    assert p is not None
+    return {
+        "name": robot.name,
+        "nq": robot.nq,
+        "nv": robot.nv,
+        "joints": robot.joint_names,
+        "q_lower": [None if math.isinf(v) else v for v in p.q_lower],
+        "q_upper": [None if math.isinf(v) else v for v in p.q_upper],
+        "moving_mass_kg": float(robot.mass_matrix(q)[0, 0]),
+        "q": q.tolist(),
+        "tool_position_m": pose.translation.tolist(),
+        "tool_rotation": pose.rotation.tolist(),
+    }
+
+
+def _run(args: argparse.Namespace) -> int:
+    q = np.array(args.q, dtype=float)
+    if args.mm:
+        q[[0, 2]] *= 1e-3
+    if args.deg:
+        q[[1, 3, 4]] = np.radians(q[[1, 3, 4]])
+    info = summary(q)
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    print(f"{info['name']}: nq = {info['nq']}, nv = {info['nv']}, joints {', '.join(info['joints'])}")
+    for name, lo, hi in zip(info["joints"], info["q_lower"], info["q_upper"]):
+        rng = "unlimited" if lo is None else f"[{lo:+.4f}, {hi:+.4f}]"
+        print(f"  {name}: {rng}")
+    print(f"M[0,0] (mass carried by phi1) = {info['moving_mass_kg']:.4f} kg")
+    print(f"q = {np.array2string(np.array(info['q']), precision=4)}")
+    print(f"tool position [m] = {np.array2string(np.array(info['tool_position_m']), precision=6)}")
+    print("tool rotation =")
+    print(np.array2string(np.array(info["tool_rotation"]), precision=6, suppress_small=True))
+    return 0
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``info`` command."""
+    parser = subparsers.add_parser("info", help="model summary and tool pose at a configuration")
+    parser.add_argument("q", nargs="*", type=float, default=[0.0] * 5, help="φ1 φ2 φ3 φ4 φ5 (m, rad unless --mm/--deg)")
+    parser.add_argument("--mm", action="store_true", help="φ1, φ3 given in mm")
+    parser.add_argument("--deg", action="store_true", help="φ2, φ4, φ5 given in degrees")
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    parser.set_defaults(func=_run)

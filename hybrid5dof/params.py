@@ -1,0 +1,270 @@
+"""Robot parameters: the single source of truth (SPEC §3), in SI units.
+
+Every length is in m, angle in rad, mass in kg, inertia in kg·m². The URDF,
+the Pinocchio models and the hand-derived references all read from
+:class:`Params`; nothing else holds a number of the machine.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import InvalidParameters
+
+__all__ = ["Params", "REFERENCE", "JOINT_NAMES", "pseudo_inertia", "check_inertia"]
+
+#: Names of the equivalent serial joints, in the order of ``q``.
+JOINT_NAMES = ("phi1", "phi2", "phi3", "phi4", "phi5")
+
+_MM = 1e-3
+_KG_MM2 = 1e-6
+
+# Link masses [kg], COM in DH frame i [mm], rotational inertia about the COM [kg·mm²]
+# (SPEC §3: Q·I·Qᵀ of the report's source values). Link 1 is the massless carriage.
+_LINK_MASSES = (0.0, 83.025, 21.333, 8.022, 9.120)
+_LINK_COMS_MM = (
+    (0.0, 0.0, 0.0),
+    (0.0, 0.0, -44.182),
+    (145.437, -1.306, -848.925),
+    (0.0, 285.9908, -376.0564),
+    (-52.909, -184.7253, -184.7253),
+)
+_LINK_INERTIAS_KG_MM2 = (
+    ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)),
+    ((3291706.841, 61.008, 15.858), (61.008, 5095170.782, 1019.065), (15.858, 1019.065, 2367692.766)),
+    ((1475990.573, -3970.014, -748196.633), (-3970.014, 2366543.574, -8327.223), (-748196.633, -8327.223, 911968.216)),
+    ((142265.977, -0.082, -0.079), (-0.082, 31202.774, -32188.731), (-0.079, -32188.731, 123206.966)),
+    ((36160.108, -13028.529, -13067.197), (-13028.529, 106824.280, -12748.551), (-13067.197, -12748.551, 106825.978)),
+)
+
+Vec3 = tuple[float, float, float]
+Mat3 = tuple[Vec3, Vec3, Vec3]
+
+
+def _scaled(values: Any, factor: float) -> Any:
+    if isinstance(values, tuple):
+        return tuple(_scaled(v, factor) for v in values)
+    return float(values) * factor
+
+
+def pseudo_inertia(mass: float, com: NDArray[np.float64], inertia_com: NDArray[np.float64]) -> NDArray[np.float64]:
+    """4×4 pseudo-inertia ``[[Σ, h], [hᵀ, m]]`` of a body about its frame origin.
+
+    Args:
+        mass: body mass [kg].
+        com: centre of mass in the body frame, shape (3,) [m].
+        inertia_com: rotational inertia about the COM, body axes, shape (3, 3) [kg·m²].
+
+    Returns:
+        The pseudo-inertia, shape (4, 4); it is positive semi-definite exactly when
+        the body is physically consistent (Wensing et al., 2017).
+    """
+    com = np.asarray(com, dtype=float)
+    inertia_origin = np.asarray(inertia_com, dtype=float) + mass * (com @ com * np.eye(3) - np.outer(com, com))
+    sigma = 0.5 * np.trace(inertia_origin) * np.eye(3) - inertia_origin
+    top = np.hstack([sigma, mass * com[:, None]])
+    bottom = np.append(mass * com, mass)
+    return np.vstack([top, bottom])
+
+
+def check_inertia(name: str, mass: float, com: Any, inertia_com: Any, *, allow_massless: bool = True) -> None:
+    """Raise :class:`InvalidParameters` unless the body is physically consistent.
+
+    Checks: finite numbers, mass ≥ 0 (> 0 unless ``allow_massless``), a massless body
+    carries no inertia, the tensor is symmetric, positive semi-definite, satisfies the
+    triangle inequality, and the 4×4 pseudo-inertia is positive semi-definite.
+    """
+    com_a = np.asarray(com, dtype=float)
+    inertia = np.asarray(inertia_com, dtype=float)
+    if com_a.shape != (3,) or inertia.shape != (3, 3):
+        raise InvalidParameters(f"{name}: COM must be shape (3,) and inertia (3, 3), got {com_a.shape}, {inertia.shape}")
+    if not (math.isfinite(mass) and np.all(np.isfinite(com_a)) and np.all(np.isfinite(inertia))):
+        raise InvalidParameters(f"{name}: mass, COM and inertia must be finite (mass={mass!r})")
+    if mass < 0.0 or (mass == 0.0 and not allow_massless):
+        need = "≥ 0" if allow_massless else "> 0"
+        raise InvalidParameters(f"{name}: mass must be {need} kg, got {mass!r}")
+    scale = max(1.0, float(np.max(np.abs(inertia))))
+    tol = 1e-9 * scale
+    if not np.allclose(inertia, inertia.T, rtol=0.0, atol=tol):
+        raise InvalidParameters(f"{name}: inertia tensor is not symmetric: {inertia.tolist()}")
+    if mass == 0.0:
+        if np.any(np.abs(inertia) > tol):
+            raise InvalidParameters(f"{name}: a massless body cannot have rotational inertia {inertia.tolist()}")
+        return
+    principal = np.linalg.eigvalsh(0.5 * (inertia + inertia.T))
+    if principal[0] < -tol:
+        raise InvalidParameters(
+            f"{name}: inertia tensor is not positive semi-definite (principal moments {principal.tolist()} kg·m²)"
+        )
+    a, b, c = principal
+    slack = 1e-9 * max(float(np.max(principal)), 1e-300)
+    if a + b < c - slack:
+        raise InvalidParameters(
+            f"{name}: principal moments {principal.tolist()} kg·m² violate the triangle inequality "
+            f"(I1 + I2 ≥ I3 required, {a + b:.6g} < {c:.6g})"
+        )
+    eig = np.linalg.eigvalsh(pseudo_inertia(mass, com_a, inertia))
+    if eig[0] < -1e-9 * max(float(eig[-1]), 1.0):
+        raise InvalidParameters(f"{name}: pseudo-inertia is not positive semi-definite (eigenvalues {eig.tolist()})")
+
+
+@dataclass(frozen=True)
+class Params:
+    """Parameters of the hybrid 5-DOF robot, SI units (SPEC §3).
+
+    Attributes:
+        L0: ram offset along the DH z3 axis [m].
+        L1: horizontal arm length [m].
+        L3: spacing of the two ball screws [m].
+        q_lower: lower joint limits (φ1 [m], φ2 [rad], φ3 [m], φ4 [rad], φ5 [rad]);
+            ``-inf`` marks an unlimited (continuous) joint.
+        q_upper: upper joint limits, same units; ``+inf`` for unlimited.
+        link_masses: masses of DH links 1..5 [kg].
+        link_coms: centre of mass of each link in its DH frame [m], 5×3.
+        link_inertias: rotational inertia about each COM, DH-frame axes [kg·m²], 5×3×3.
+        nut_block_mass: mass of each nut with its sliding block [kg] (assumption).
+        block_mass_fraction: share of ``nut_block_mass`` in the rotating block; the rest is
+            the nut, which only translates (assumption).
+        block_size: block box dimensions (x, y, z) [m]; gives the block's rotational inertia.
+        screw_stroke: usable nut travel (X_min, X_max) on each screw, along −y0 [m].
+        gravity: gravitational acceleration magnitude, acting along −z0 [m/s²].
+        viscous_friction: joint viscous friction coefficients (N·s/m or N·m·s/rad), 5.
+        coulomb_friction: joint Coulomb friction levels (N or N·m), 5.
+        rotor_inertia: reflected rotor inertia per joint (kg or kg·m²), 5 (Pinocchio armature).
+        velocity_limits: nominal joint speed ratings (m/s or rad/s), 5 (assumption: the report
+            gives none; written to the URDF and reported, never a hard limit of SPEC).
+        effort_limits: nominal joint effort ratings (N or N·m), 5 (assumption, as above).
+    """
+
+    L0: float = 1.085
+    L1: float = 0.450
+    L3: float = 0.420
+    q_lower: tuple[float, ...] = (-0.20, -math.radians(53.0), 0.0, -math.inf, -math.inf)
+    q_upper: tuple[float, ...] = (1.80, math.radians(53.0), 1.20, math.inf, math.inf)
+    link_masses: tuple[float, ...] = _LINK_MASSES
+    link_coms: tuple[Vec3, ...] = field(default=_scaled(_LINK_COMS_MM, _MM))
+    link_inertias: tuple[Mat3, ...] = field(default=_scaled(_LINK_INERTIAS_KG_MM2, _KG_MM2))
+    nut_block_mass: float = 2.5
+    block_mass_fraction: float = 0.4
+    block_size: Vec3 = (0.10, 0.08, 0.06)
+    screw_stroke: tuple[float, float] = (-0.48, 2.08)
+    gravity: float = 9.81
+    viscous_friction: tuple[float, ...] = (0.0,) * 5
+    coulomb_friction: tuple[float, ...] = (0.0,) * 5
+    rotor_inertia: tuple[float, ...] = (0.0,) * 5
+    velocity_limits: tuple[float, ...] = (5.0, 12.0, 5.0, 12.0, 12.0)
+    effort_limits: tuple[float, ...] = (20000.0, 5000.0, 20000.0, 1000.0, 1000.0)
+
+    def __post_init__(self) -> None:
+        _validate(self)
+
+    # -- derived quantities (arrays are fresh copies: the dataclass stays immutable) --
+    @property
+    def lower(self) -> NDArray[np.float64]:
+        """Lower joint limits as an array, shape (5,)."""
+        return np.array(self.q_lower, dtype=float)
+
+    @property
+    def upper(self) -> NDArray[np.float64]:
+        """Upper joint limits as an array, shape (5,)."""
+        return np.array(self.q_upper, dtype=float)
+
+    @property
+    def nut_mass(self) -> float:
+        """Mass of one nut, which only translates [kg]."""
+        return self.nut_block_mass * (1.0 - self.block_mass_fraction)
+
+    @property
+    def block_mass(self) -> float:
+        """Mass of one sliding block, which translates and turns [kg]."""
+        return self.nut_block_mass * self.block_mass_fraction
+
+    @property
+    def block_inertia(self) -> NDArray[np.float64]:
+        """Rotational inertia of one block about its centre (a solid box) [kg·m²], 3×3."""
+        x, y, z = self.block_size
+        m = self.block_mass / 12.0
+        return np.diag([m * (y * y + z * z), m * (x * x + z * z), m * (x * x + y * y)])
+
+    @property
+    def total_moving_mass(self) -> float:
+        """Mass carried by φ1 in the equivalent serial model [kg] (121.5 for the reference)."""
+        return float(sum(self.link_masses))
+
+    def link(self, index: int) -> tuple[float, NDArray[np.float64], NDArray[np.float64]]:
+        """Mass [kg], COM [m] (3,) and inertia about the COM [kg·m²] (3, 3) of DH link ``index`` (1..5)."""
+        if index not in range(1, 6):
+            raise InvalidParameters(f"link index must be 1..5, got {index!r}")
+        i = index - 1
+        return float(self.link_masses[i]), np.array(self.link_coms[i]), np.array(self.link_inertias[i])
+
+    def replace(self, **changes: Any) -> Params:
+        """Return a copy with ``changes`` applied (validated like any construction)."""
+        return dataclasses.replace(self, **changes)
+
+
+def _validate(p: Params) -> None:
+    for name in ("L0", "L1", "L3", "gravity"):
+        value = getattr(p, name)
+        if not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise InvalidParameters(f"{name} must be a finite number, got {value!r}")
+    for name in ("L0", "L1", "L3"):
+        if getattr(p, name) <= 0.0:
+            raise InvalidParameters(f"{name} must be a positive length in m, got {getattr(p, name)!r}")
+    if p.gravity < 0.0:
+        raise InvalidParameters(f"gravity must be ≥ 0 m/s², got {p.gravity!r}")
+    for name in ("q_lower", "q_upper", "link_masses", "viscous_friction", "coulomb_friction", "rotor_inertia"):
+        if len(getattr(p, name)) != 5:
+            raise InvalidParameters(f"{name} must have 5 entries (one per joint), got {len(getattr(p, name))}")
+    lower, upper = p.lower, p.upper
+    if np.any(np.isnan(lower)) or np.any(np.isnan(upper)):
+        raise InvalidParameters(f"joint limits must not be NaN: q_lower={p.q_lower}, q_upper={p.q_upper}")
+    for i in range(5):
+        if not lower[i] < upper[i]:
+            raise InvalidParameters(
+                f"joint {JOINT_NAMES[i]}: q_lower[{i}]={lower[i]!r} must be < q_upper[{i}]={upper[i]!r}"
+            )
+    for i in (0, 1, 2):
+        if not (math.isfinite(lower[i]) and math.isfinite(upper[i])):
+            raise InvalidParameters(f"joint {JOINT_NAMES[i]} must have finite limits, got [{lower[i]}, {upper[i]}]")
+    phi2_max = max(abs(lower[1]), abs(upper[1]))
+    if phi2_max >= math.pi / 2:
+        raise InvalidParameters(f"φ2 limits must lie inside (−π/2, π/2) rad (the screw map is singular at ±π/2), got {phi2_max!r}")
+    for name in ("velocity_limits", "effort_limits"):
+        values = np.asarray(getattr(p, name), dtype=float)
+        if values.shape != (5,) or np.any(np.isnan(values)) or np.any(values <= 0.0):
+            raise InvalidParameters(f"{name} must hold 5 positive values, got {getattr(p, name)}")
+    for name in ("viscous_friction", "coulomb_friction", "rotor_inertia"):
+        values = np.asarray(getattr(p, name), dtype=float)
+        if not np.all(np.isfinite(values)) or np.any(values < 0.0):
+            raise InvalidParameters(f"{name} entries must be finite and ≥ 0, got {getattr(p, name)}")
+    if len(p.link_coms) != 5 or len(p.link_inertias) != 5:
+        raise InvalidParameters("link_coms and link_inertias must hold 5 entries (links 1..5)")
+    for i in range(5):
+        check_inertia(f"link {i + 1}", float(p.link_masses[i]), p.link_coms[i], p.link_inertias[i])
+    if p.total_moving_mass <= 0.0:
+        raise InvalidParameters("the links carried by φ1 must have a positive total mass")
+    if not (math.isfinite(p.nut_block_mass) and p.nut_block_mass >= 0.0):
+        raise InvalidParameters(f"nut_block_mass must be ≥ 0 kg, got {p.nut_block_mass!r}")
+    if not 0.0 <= p.block_mass_fraction <= 1.0:
+        raise InvalidParameters(f"block_mass_fraction must lie in [0, 1], got {p.block_mass_fraction!r}")
+    if len(p.block_size) != 3 or any(not (math.isfinite(s) and s > 0.0) for s in p.block_size):
+        raise InvalidParameters(f"block_size must be three positive lengths in m, got {p.block_size!r}")
+    x_min, x_max = p.screw_stroke
+    reach = 0.5 * p.L3 * math.tan(phi2_max)
+    need = (lower[0] - reach, upper[0] + reach)
+    if not (x_min <= need[0] and need[1] <= x_max):
+        raise InvalidParameters(
+            f"screw_stroke {p.screw_stroke} m must cover every in-limit (φ1, φ2): it needs "
+            f"[{need[0]:.4f}, {need[1]:.4f}] m"
+        )
+
+
+#: The reference parameter set of SPEC §3.
+REFERENCE = Params()

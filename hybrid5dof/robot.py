@@ -1,0 +1,230 @@
+"""The :class:`Robot` wrapper around a Pinocchio model, and :func:`load` for this machine.
+
+:class:`Robot` is generic: it wraps any fixed-base Pinocchio model with a named tool
+frame (the hybrid robot, a DH-built chain, an example-robot-data arm). :func:`load`
+builds the hybrid robot's *equivalent serial chain* (SPEC §2, nq = nv = 5) from the
+URDF of the whole machine by locking the parallel-pair joints, whose bodies then
+hang on the fixed base and leave the serial dynamics untouched.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from . import description
+from ._checks import as_vector
+from .errors import InvalidInput, ModelError
+from .params import JOINT_NAMES, REFERENCE, Params
+
+__all__ = ["PARALLEL_JOINTS", "REFERENCE_FRAMES", "Robot", "load"]
+
+#: Joints of the parallel pair, locked in the equivalent serial model.
+PARALLEL_JOINTS = ("X1", "beta1", "s1", "X2", "beta2", "s2")
+
+#: Names accepted by ``reference=`` and their Pinocchio meaning.
+REFERENCE_FRAMES = {
+    "local_world_aligned": pin.ReferenceFrame.LOCAL_WORLD_ALIGNED,
+    "local": pin.ReferenceFrame.LOCAL,
+    "world": pin.ReferenceFrame.WORLD,
+}
+
+Array = NDArray[np.float64]
+
+
+class Robot:
+    """A fixed-base robot: a Pinocchio model, its data, geometry and a tool frame.
+
+    Args:
+        model: the Pinocchio model (any fixed-base tree).
+        tool_frame: name of the frame that :meth:`fk` and :meth:`jacobian` refer to.
+        visual_model: visual geometry (optional).
+        collision_model: collision geometry (optional).
+        params: the hybrid robot's parameter set, or ``None`` for other robots.
+        name: a human-readable name.
+
+    Raises:
+        ModelError: the tool frame does not exist in the model.
+    """
+
+    def __init__(
+        self,
+        model: pin.Model,
+        tool_frame: str,
+        *,
+        visual_model: pin.GeometryModel | None = None,
+        collision_model: pin.GeometryModel | None = None,
+        params: Params | None = None,
+        name: str | None = None,
+    ) -> None:
+        if not model.existFrame(tool_frame):
+            frames = sorted({f.name for f in model.frames})
+            raise ModelError(f"tool frame {tool_frame!r} is not in the model; frames are {frames}")
+        self.model = model
+        self.data = model.createData()
+        self.tool_frame = tool_frame
+        self.tool_frame_id = model.getFrameId(tool_frame)
+        self.visual_model = visual_model
+        self.collision_model = collision_model
+        self.params = params
+        self.name = name or model.name
+
+    # -- sizes and names ---------------------------------------------------------------
+    @property
+    def nq(self) -> int:
+        """Number of configuration coordinates."""
+        return int(self.model.nq)
+
+    @property
+    def nv(self) -> int:
+        """Number of velocity coordinates."""
+        return int(self.model.nv)
+
+    @property
+    def joint_names(self) -> list[str]:
+        """Names of the joints in the order of ``q`` (universe excluded)."""
+        return list(self.model.names)[1:]
+
+    @property
+    def q_lower(self) -> Array:
+        """Lower joint limits; ``-inf`` for unlimited joints of the hybrid robot."""
+        if self.params is not None:
+            return self.params.lower
+        return np.array(self.model.lowerPositionLimit, dtype=float)
+
+    @property
+    def q_upper(self) -> Array:
+        """Upper joint limits; ``+inf`` for unlimited joints of the hybrid robot."""
+        if self.params is not None:
+            return self.params.upper
+        return np.array(self.model.upperPositionLimit, dtype=float)
+
+    def neutral(self) -> Array:
+        """The model's neutral configuration, shape (nq,)."""
+        return np.array(pin.neutral(self.model), dtype=float)
+
+    def __repr__(self) -> str:
+        return f"Robot({self.name!r}, nq={self.nq}, nv={self.nv}, tool_frame={self.tool_frame!r})"
+
+    # -- input checks -------------------------------------------------------------------
+    def check_q(self, q: Any, name: str = "q") -> Array:
+        """Return ``q`` as a finite array of shape (nq,) or raise :class:`InvalidInput`."""
+        return as_vector(q, self.nq, name)
+
+    def check_v(self, v: Any, name: str = "v") -> Array:
+        """Return ``v`` as a finite array of shape (nv,) or raise :class:`InvalidInput`."""
+        return as_vector(v, self.nv, name)
+
+    def frame_id(self, frame: str) -> int:
+        """Index of frame ``frame``; unknown names raise :class:`InvalidInput` listing the valid ones."""
+        if not self.model.existFrame(frame):
+            frames = sorted({f.name for f in self.model.frames})
+            raise InvalidInput(f"unknown frame {frame!r}; valid frames: {frames}")
+        return int(self.model.getFrameId(frame))
+
+    # -- kinematics ---------------------------------------------------------------------
+    def frame_placement(self, frame: str, q: Any) -> pin.SE3:
+        """Pose of frame ``frame`` in the base frame at configuration ``q`` (a copy)."""
+        frame_index = self.frame_id(frame)
+        pin.forwardKinematics(self.model, self.data, self.check_q(q))
+        return pin.updateFramePlacement(self.model, self.data, frame_index).copy()
+
+    def fk(self, q: Any) -> pin.SE3:
+        """Tool pose in the base frame at configuration ``q`` (SE3, SI units)."""
+        pin.forwardKinematics(self.model, self.data, self.check_q(q))
+        return pin.updateFramePlacement(self.model, self.data, self.tool_frame_id).copy()
+
+    def jacobian(self, q: Any, reference: str = "local_world_aligned", frame: str | None = None) -> Array:
+        """Geometric Jacobian of a frame (the tool by default), shape (6, nv), rows [linear; angular].
+
+        Args:
+            q: configuration, shape (nq,).
+            reference: ``"local_world_aligned"`` (SPEC's J0), ``"local"`` (Jee) or ``"world"``,
+                with Pinocchio's meanings.
+            frame: frame name; the tool frame when ``None``.
+        """
+        if reference not in REFERENCE_FRAMES:
+            raise InvalidInput(f"reference must be one of {sorted(REFERENCE_FRAMES)}, got {reference!r}")
+        frame_index = self.tool_frame_id if frame is None else self.frame_id(frame)
+        q = self.check_q(q)
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        return np.array(pin.getFrameJacobian(self.model, self.data, frame_index, REFERENCE_FRAMES[reference]))
+
+    # -- dynamics (the core set; batched forms live in hybrid5dof.dynamics) --------------
+    def mass_matrix(self, q: Any) -> Array:
+        """Joint-space inertia matrix M(q) (CRBA, both triangles), shape (nv, nv)."""
+        M = pin.crba(self.model, self.data, self.check_q(q))
+        return np.array(np.triu(M) + np.triu(M, 1).T)
+
+    def coriolis_matrix(self, q: Any, v: Any) -> Array:
+        """Coriolis/centrifugal matrix C(q, v) with Ṁ − 2C skew-symmetric, shape (nv, nv)."""
+        return np.array(pin.computeCoriolisMatrix(self.model, self.data, self.check_q(q), self.check_v(v)))
+
+    def gravity(self, q: Any) -> Array:
+        """Generalised gravity g(q), shape (nv,) (joint efforts that hold the robot still)."""
+        return np.array(pin.computeGeneralizedGravity(self.model, self.data, self.check_q(q)))
+
+    def nonlinear_effects(self, q: Any, v: Any) -> Array:
+        """C(q, v)·v + g(q), shape (nv,)."""
+        return np.array(pin.nonLinearEffects(self.model, self.data, self.check_q(q), self.check_v(v)))
+
+    def inverse_dynamics(self, q: Any, v: Any, a: Any) -> Array:
+        """Joint efforts τ = M a + C v + g (RNEA), shape (nv,)."""
+        return np.array(pin.rnea(self.model, self.data, self.check_q(q), self.check_v(v), self.check_v(a, "a")))
+
+    def forward_dynamics(self, q: Any, v: Any, tau: Any) -> Array:
+        """Joint accelerations from efforts (ABA), shape (nv,)."""
+        return np.array(pin.aba(self.model, self.data, self.check_q(q), self.check_v(v), self.check_v(tau, "tau")))
+
+
+def _serial_reference_locks(full: pin.Model, params: Params) -> np.ndarray:
+    """Full-tree configuration for q = 0, used as the locked values of the parallel joints."""
+    q_full = pin.neutral(full)
+    q_full[full.joints[full.getJointId("s1")].idx_q] = 0.5 * params.L3
+    q_full[full.joints[full.getJointId("s2")].idx_q] = 0.5 * params.L3
+    return q_full
+
+
+def build_full_model(params: Params | None = None) -> tuple[pin.Model, pin.GeometryModel, pin.GeometryModel, str]:
+    """The tree of the whole machine (11 joints) with visual and collision geometry.
+
+    Returns:
+        (model, visual_model, collision_model, urdf_text).
+    """
+    p = REFERENCE if params is None else params
+    urdf = description.URDF_PATH.read_text() if p == REFERENCE else description.render_urdf(p)
+    try:
+        model = pin.buildModelFromXML(urdf)
+        visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)
+        collision = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.COLLISION)
+    except (RuntimeError, ValueError) as exc:
+        raise ModelError(f"Pinocchio could not parse the hybrid5dof URDF: {exc}") from exc
+    model.armature[:] = 0.0
+    return model, visual, collision, urdf
+
+
+def load(params: Params | None = None) -> Robot:
+    """Load the hybrid robot's equivalent serial chain (SPEC §2).
+
+    Args:
+        params: parameter set; the reference set of SPEC §3 when ``None``.
+
+    Returns:
+        A :class:`Robot` with nq = nv = 5, joints ``phi1..phi5`` and tool frame ``"tool"``.
+    """
+    p = REFERENCE if params is None else params
+    if not isinstance(p, Params):
+        raise InvalidInput(f"params must be a hybrid5dof.Params, got {type(p).__name__}")
+    full, visual, collision, _ = build_full_model(p)
+    locked = [full.getJointId(name) for name in PARALLEL_JOINTS]
+    model, (visual, collision) = pin.buildReducedModel(full, [visual, collision], locked, _serial_reference_locks(full, p))
+    if tuple(model.names)[1:] != JOINT_NAMES:
+        raise ModelError(f"expected serial joints {JOINT_NAMES}, got {tuple(model.names)[1:]}")
+    model.name = "hybrid5dof"
+    model.gravity.linear = np.array([0.0, 0.0, -p.gravity])
+    model.armature = np.array(p.rotor_inertia, dtype=float)
+    return Robot(model, "tool", visual_model=visual, collision_model=collision, params=p, name="hybrid5dof")
