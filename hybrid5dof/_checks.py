@@ -25,7 +25,7 @@ def _require_finite(array: NDArray[np.float64], name: str) -> None:
         bad = np.argwhere(~np.isfinite(array))
         where = tuple(int(i) for i in bad[0])
         raise InvalidInput(
-            f"{name} must be finite; entry {where} is {array[where]!r} (NaN and inf are refused)"
+            f"{name} must be finite; entry {where} is {float(array[where])!r} (NaN and inf are refused)"
         )
 
 

@@ -228,11 +228,13 @@ def _validate(p: Params) -> None:
     for i in range(5):
         if not lower[i] < upper[i]:
             raise InvalidParameters(
-                f"joint {JOINT_NAMES[i]}: q_lower[{i}]={lower[i]!r} must be < q_upper[{i}]={upper[i]!r}"
+                f"joint {JOINT_NAMES[i]}: q_lower[{i}]={float(lower[i])!r} must be < q_upper[{i}]={float(upper[i])!r}"
             )
     for i in (0, 1, 2):
         if not (math.isfinite(lower[i]) and math.isfinite(upper[i])):
-            raise InvalidParameters(f"joint {JOINT_NAMES[i]} must have finite limits, got [{lower[i]}, {upper[i]}]")
+            raise InvalidParameters(
+                f"joint {JOINT_NAMES[i]} must have finite limits, got [{float(lower[i])}, {float(upper[i])}]"
+            )
     phi2_max = max(abs(lower[1]), abs(upper[1]))
     if phi2_max >= math.pi / 2:
         raise InvalidParameters(f"φ2 limits must lie inside (−π/2, π/2) rad (the screw map is singular at ±π/2), got {phi2_max!r}")
