@@ -1,0 +1,251 @@
+"""The record of a simulation run: :class:`History`, with CSV/NPZ export and metrics.
+
+All arrays are SI: joint positions in m (prismatic) or rad (revolute), efforts in N or N·m,
+time in s. ``N`` is the number of recorded instants (steps + 1), ``nv`` the number of joints.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import InvalidInput
+
+__all__ = ["History", "joint_units"]
+
+Array = NDArray[np.float64]
+
+#: Array fields of a :class:`History`, in CSV column order (``None`` allowed for the optional ones).
+_ARRAYS = ("t", "q", "qd", "qdd", "tau", "q_ref", "qd_ref", "qdd_ref", "tool_pose", "tool_ref", "X", "F")
+_OPTIONAL = ("tool_ref", "X", "F")
+
+
+def joint_units(model: Any) -> list[str]:
+    """Position unit of each joint of a Pinocchio model: ``"m"`` (prismatic) or ``"rad"``."""
+    return ["m" if "P" in joint.shortname().replace("JointModel", "") else "rad" for joint in list(model.joints)[1:]]
+
+
+def _effort_unit(unit: str) -> str:
+    return "N" if unit == "m" else "N·m"
+
+
+@dataclass
+class History:
+    """Time histories of one simulation run (shapes with ``N`` samples and ``nv`` joints).
+
+    Attributes:
+        t: sample times [s], (N,).
+        q, qd, qdd: joint positions, velocities, accelerations (SI per joint), (N, nv).
+        tau: joint efforts commanded by the controller [N or N·m], (N, nv).
+        q_ref, qd_ref, qdd_ref: the reference trajectory at ``t``, (N, nv).
+        tool_pose: tool poses in the base frame, (N, 4, 4).
+        tool_ref: reference tool positions [m], (N, 3), or ``None`` (joint trajectories
+            of robots without a tool reference).
+        X: screw (nut) positions X1, X2 [m], (N, 2), hybrid robot only (else ``None``).
+        F: screw forces F1, F2 [N], (N, 2), hybrid robot only (else ``None``).
+        joint_names: joint names, length nv.
+        units: position unit of each joint (``"m"`` or ``"rad"``), length nv.
+        metadata: trajectory, controller, integrator, dt, plant... (JSON-serialisable).
+    """
+
+    t: Array
+    q: Array
+    qd: Array
+    qdd: Array
+    tau: Array
+    q_ref: Array
+    qd_ref: Array
+    qdd_ref: Array
+    tool_pose: Array
+    tool_ref: Array | None = None
+    X: Array | None = None
+    F: Array | None = None
+    joint_names: list[str] = field(default_factory=list)
+    units: list[str] = field(default_factory=list)
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        n = self.t.shape[0]
+        nv = self.q.shape[1] if self.q.ndim == 2 else -1
+        for name in _ARRAYS:
+            value = getattr(self, name)
+            if value is None and name in _OPTIONAL:
+                continue
+            if value is None or value.shape[0] != n:
+                got = None if value is None else value.shape
+                raise InvalidInput(f"History.{name} must have {n} rows (one per time sample), got shape {got}")
+        for name in ("q", "qd", "qdd", "tau", "q_ref", "qd_ref", "qdd_ref"):
+            if getattr(self, name).shape != (n, nv):
+                raise InvalidInput(f"History.{name} must have shape ({n}, {nv}), got {getattr(self, name).shape}")
+        if not self.joint_names:
+            self.joint_names = [f"q{i + 1}" for i in range(nv)]
+        if not self.units:
+            self.units = ["rad"] * nv
+
+    # -- derived ------------------------------------------------------------------------
+    @property
+    def error(self) -> Array:
+        """Joint tracking error ``q_ref − q``, (N, nv)."""
+        return self.q_ref - self.q
+
+    @property
+    def tool_position(self) -> Array:
+        """Tool positions in the base frame [m], (N, 3)."""
+        return self.tool_pose[:, :3, 3]
+
+    @property
+    def tool_error(self) -> Array | None:
+        """Tool position error ``tool_ref − tool_position`` [m], (N, 3), or ``None``."""
+        return None if self.tool_ref is None else self.tool_ref - self.tool_position
+
+    @property
+    def n_steps(self) -> int:
+        """Number of integration steps (samples − 1)."""
+        return int(self.t.shape[0] - 1)
+
+    # -- metrics ------------------------------------------------------------------------
+    def summary(self, after: float = 0.0) -> dict[str, Any]:
+        """Tracking and effort metrics, SI, as a JSON-serialisable dict.
+
+        Args:
+            after: ignore samples before this time [s] for the error metrics (to skip a
+                transient); 0 keeps all.
+
+        Returns:
+            Keys ``duration_s``, ``steps``, ``joints``, ``units``, ``rms_error`` and ``max_error``
+            (per joint), ``rms_error_overall`` (RMS over joints and time) and ``max_error_overall``,
+            ``final_error``, ``rms_tool_error_m`` / ``max_tool_error_m`` (Euclidean, ``None`` without
+            a tool reference), ``peak_tau`` (per joint), ``peak_screw_force_N`` (F1, F2 or ``None``),
+            ``error_after_s`` and the run metadata.
+        """
+        mask = self.t >= after - 1e-12
+        if not np.any(mask):
+            raise InvalidInput(f"after={after!r} s leaves no sample; the run ends at {self.t[-1]:.6g} s")
+        error = self.error[mask]
+        tool_error = self.tool_error
+        tool_norm = None if tool_error is None else np.linalg.norm(tool_error[mask], axis=1)
+        return {
+            "duration_s": float(self.t[-1] - self.t[0]),
+            "steps": self.n_steps,
+            "joints": list(self.joint_names),
+            "units": list(self.units),
+            "error_after_s": float(after),
+            "rms_error": np.sqrt(np.mean(error**2, axis=0)).tolist(),
+            "max_error": np.max(np.abs(error), axis=0).tolist(),
+            "rms_error_overall": float(np.sqrt(np.mean(error**2))),
+            "max_error_overall": float(np.max(np.abs(error))),
+            "final_error": self.error[-1].tolist(),
+            "rms_tool_error_m": None if tool_norm is None else float(np.sqrt(np.mean(tool_norm**2))),
+            "max_tool_error_m": None if tool_norm is None else float(np.max(tool_norm)),
+            "peak_tau": np.max(np.abs(self.tau), axis=0).tolist(),
+            "peak_screw_force_N": None if self.F is None else np.max(np.abs(self.F), axis=0).tolist(),
+            "metadata": dict(self.metadata),
+        }
+
+    def summary_text(self, after: float = 0.0) -> str:
+        """:meth:`summary` as a short human-readable report (errors in mm / mrad)."""
+        s = self.summary(after)
+        meta = s["metadata"]
+        lines = [
+            f"trajectory {meta.get('trajectory', '?')}, controller {meta.get('controller', '?')}",
+            f"integrator {meta.get('integrator', '?')}, dt = {meta.get('dt', float('nan')):.3g} s, "
+            f"{s['steps']} steps, {s['duration_s']:.3f} s simulated",
+        ]
+        if "plant" in meta:
+            lines.append(f"plant {meta['plant']}")
+        lines.append(f"joint errors{f' after {after:.3g} s' if after else ''} (RMS / max):")
+        rows = zip(s["joints"], s["units"], s["rms_error"], s["max_error"], s["peak_tau"], strict=True)
+        for name, unit, rms, peak, tau in rows:
+            scale, shown = 1e3, ("mm" if unit == "m" else "mrad")
+            lines.append(
+                f"  {name:>6}: {rms * scale:10.4g} / {peak * scale:10.4g} {shown:4}  peak effort "
+                f"{tau:10.4g} {_effort_unit(unit)}"
+            )
+        if s["rms_tool_error_m"] is not None:
+            lines.append(
+                f"tool position error RMS / max: {s['rms_tool_error_m'] * 1e3:.4g} / "
+                f"{s['max_tool_error_m'] * 1e3:.4g} mm"
+            )
+        if s["peak_screw_force_N"] is not None:
+            f1, f2 = s["peak_screw_force_N"]
+            lines.append(f"peak screw forces F1 / F2: {f1:.4g} / {f2:.4g} N")
+        return "\n".join(lines)
+
+    # -- export -------------------------------------------------------------------------
+    def _columns(self) -> tuple[list[str], list[Array]]:
+        names: list[str] = ["t [s]"]
+        cols: list[Array] = [self.t[:, None]]
+        groups = (("q", self.q, ""), ("qd", self.qd, "/s"), ("qdd", self.qdd, "/s^2"))
+        for prefix, values, suffix in groups:
+            names += [f"{prefix}_{j} [{u}{suffix}]" for j, u in zip(self.joint_names, self.units, strict=True)]
+            cols.append(values)
+        names += [f"tau_{j} [{_effort_unit(u)}]" for j, u in zip(self.joint_names, self.units, strict=True)]
+        cols.append(self.tau)
+        for prefix, values, suffix in (("q_ref", self.q_ref, ""), ("qd_ref", self.qd_ref, "/s"),
+                                       ("qdd_ref", self.qdd_ref, "/s^2"), ("error", self.error, "")):
+            names += [f"{prefix}_{j} [{u}{suffix}]" for j, u in zip(self.joint_names, self.units, strict=True)]
+            cols.append(values)
+        names += [f"tool_{c} [m]" for c in "xyz"]
+        cols.append(self.tool_position)
+        if self.tool_ref is not None:
+            names += [f"tool_ref_{c} [m]" for c in "xyz"]
+            cols.append(self.tool_ref)
+        if self.X is not None and self.F is not None:
+            names += ["X1 [m]", "X2 [m]", "F1 [N]", "F2 [N]"]
+            cols += [self.X, self.F]
+        return names, cols
+
+    def to_csv(self, path: str | Path) -> Path:
+        """Write one row per sample with a header naming each column and its unit; returns the path."""
+        path = Path(path)
+        names, cols = self._columns()
+        table = np.hstack(cols)
+        with path.open("w", newline="") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(names)
+            for row in table:
+                writer.writerow([repr(float(x)) for x in row])
+        return path
+
+    def to_npz(self, path: str | Path) -> Path:
+        """Write every array and the metadata (as JSON) to a compressed ``.npz``; returns the path."""
+        path = Path(path)
+        arrays = {name: getattr(self, name) for name in _ARRAYS if getattr(self, name) is not None}
+        info = {"joint_names": self.joint_names, "units": self.units, "metadata": self.metadata}
+        np.savez_compressed(path, **arrays, info=np.array(json.dumps(info, default=_json_default)))
+        return path
+
+    @classmethod
+    def from_npz(cls, path: str | Path) -> History:
+        """Read a file written by :meth:`to_npz`.
+
+        Raises:
+            InvalidInput: the file is missing or is not a History archive.
+        """
+        path = Path(path)
+        if not path.is_file():
+            raise InvalidInput(f"no such History file: {str(path)!r}")
+        with np.load(path, allow_pickle=False) as archive:
+            missing = [n for n in (*_ARRAYS, "info") if n not in archive.files and n not in _OPTIONAL]
+            if missing:
+                raise InvalidInput(f"{str(path)!r} is not a History archive (missing {missing})")
+            arrays = {n: np.array(archive[n]) for n in _ARRAYS if n in archive.files}
+            info = json.loads(str(archive["info"]))
+        return cls(**arrays, joint_names=info["joint_names"], units=info["units"], metadata=info["metadata"])
+
+
+def _json_default(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    return str(value)

@@ -1,0 +1,263 @@
+"""The simulator's inner loop: plants (serial or closed-loop dynamics) and fixed-step integrators.
+
+The state integrated is ``y = [y_mech, x]``: the plant's mechanical state (serial ``[q, v]``, or
+the whole machine's tree ``[q_tree, v_tree]``) followed by the controller's internal state ``x``.
+Everything is preallocated; Pinocchio is called directly on the arrays; no object is created
+per step apart from what the controller itself returns.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from .errors import InvalidInput, SimulationDiverged
+
+__all__ = ["ClosedLoopPlant", "Recorder", "SerialPlant", "integrate"]
+
+Array = NDArray[np.float64]
+Disturbance = Callable[[float, Array, Array], Any]
+
+INTEGRATORS = ("rk4", "semi-implicit-euler")
+
+
+class SerialPlant:
+    """Forward dynamics (ABA) of a serial Pinocchio model, with joint friction and a disturbance.
+
+    ``q̈ = ABA(q, v, τ + τ_ext(t, q, v) − Fv v − Fc sign(v))``; friction from ``robot.params``
+    (zeros for robots without parameters).
+    """
+
+    def __init__(self, robot: Any, disturbance: Disturbance | None) -> None:
+        self.model = robot.model
+        self.data = robot.model.createData()  # own data: the controller may use robot.data
+        self.n = int(robot.nv)
+        self.size = 2 * self.n
+        self.names = [f"{name} position" for name in robot.joint_names] + [
+            f"{name} velocity" for name in robot.joint_names
+        ]
+        params = getattr(robot, "params", None)
+        viscous = np.zeros(self.n) if params is None else np.asarray(params.viscous_friction, float)
+        coulomb = np.zeros(self.n) if params is None else np.asarray(params.coulomb_friction, float)
+        self.viscous = viscous if np.any(viscous) else None
+        self.coulomb = coulomb if np.any(coulomb) else None
+        self.disturbance = disturbance
+        self.effort = np.zeros(self.n)
+
+    def initial_state(self, q0: Array, v0: Array) -> Array:
+        """Mechanical state ``[q, v]`` at t0, shape (2 nv,)."""
+        return np.concatenate([q0, v0])
+
+    def measure(self, y: Array) -> tuple[Array, Array]:
+        """Serial ``(q, v)`` from the mechanical state (views, no copy)."""
+        return y[: self.n], y[self.n :]
+
+    def applied_effort(self, t: float, q: Array, v: Array, tau: Array) -> Array:
+        """Total serial joint effort: command + disturbance − friction, shape (nv,) (a buffer)."""
+        effort = self.effort
+        effort[:] = tau
+        if self.disturbance is not None:
+            external = np.asarray(self.disturbance(t, q, v), dtype=float)
+            if external.shape != (self.n,):
+                raise InvalidInput(f"disturbance(t, q, v) must return shape ({self.n},), got {external.shape}")
+            effort += external
+        if self.viscous is not None:
+            effort -= self.viscous * v
+        if self.coulomb is not None:
+            effort -= self.coulomb * np.sign(v)
+        return effort
+
+    def rate(self, t: float, y: Array, tau: Array, out: Array) -> Array:
+        """Write d(y_mech)/dt into ``out``; returns the serial acceleration (a view of ``out``)."""
+        n = self.n
+        q, v = y[:n], y[n:]
+        out[:n] = v
+        out[n:] = pin.aba(self.model, self.data, q, v, self.applied_effort(t, q, v, tau))
+        return out[n:]
+
+
+class ClosedLoopPlant(SerialPlant):
+    """Constrained dynamics of the whole machine (both parallel loops closed).
+
+    The serial joint efforts τ are mapped to the actuators by virtual work:
+    ``[F1, F2] = (∂X/∂φ)⁻ᵀ [τ1, τ2]``, then ``[F1, F2, τ3, τ4, τ5]`` drive the tree.
+    """
+
+    def __init__(self, robot: Any, disturbance: Disturbance | None) -> None:
+        super().__init__(robot, disturbance)
+        try:
+            from .closed_loop import load_closed_loop
+            from .parallel import actuator_forces
+        except ImportError as exc:  # pragma: no cover - depends on the installed modules
+            raise InvalidInput(f"closed_loop=True needs hybrid5dof.closed_loop and .parallel ({exc})") from exc
+        if robot.params is None:
+            raise InvalidInput("closed_loop=True needs the hybrid robot (a plant with .params)")
+        self.loop = load_closed_loop(robot.params)
+        self.actuator_forces = actuator_forces
+        self.params = robot.params
+        self.nt = int(self.loop.model.nv)
+        self.size = 2 * self.nt
+        names = [str(n) for n in list(self.loop.model.names)[1:]]
+        self.names = [f"{n} position" for n in names] + [f"{n} velocity" for n in names]
+        self.efforts = np.zeros(5)
+
+    def initial_state(self, q0: Array, v0: Array) -> Array:
+        """Tree state ``[q_tree, v_tree]`` consistent with the loop closures."""
+        q_tree, v_tree, _ = self.loop.tree_state(q0, v0, np.zeros(self.n))
+        return np.concatenate([q_tree, v_tree])
+
+    def measure(self, y: Array) -> tuple[Array, Array]:
+        """Serial ``(q, v)`` from the tree state."""
+        q, v = self.loop.to_serial(y[: self.nt], y[self.nt :])
+        return np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+
+    def rate(self, t: float, y: Array, tau: Array, out: Array) -> Array:
+        """Write d(y_tree)/dt into ``out``; returns the serial acceleration."""
+        nt = self.nt
+        q_tree, v_tree = y[:nt], y[nt:]
+        q, v = self.measure(y)
+        effort = self.applied_effort(t, q, v, tau)
+        f1, f2 = self.actuator_forces(q[1], effort[:2], self.params)
+        self.efforts[0], self.efforts[1] = float(f1), float(f2)
+        self.efforts[2:] = effort[2:]
+        out[:nt] = v_tree
+        out[nt:] = self.loop.forward_dynamics(q_tree, v_tree, self.efforts)
+        # the serial coordinates are tree coordinates, so the velocity map sends a_tree to q̈
+        return np.asarray(self.loop.to_serial(q_tree, out[nt:])[1], dtype=float)
+
+
+class Recorder:
+    """Preallocated arrays filled by :func:`integrate`: q, v, q̈, τ at each of ``n + 1`` instants."""
+
+    def __init__(self, n_samples: int, nv: int) -> None:
+        self.q = np.empty((n_samples, nv))
+        self.v = np.empty((n_samples, nv))
+        self.qdd = np.empty((n_samples, nv))
+        self.tau = np.empty((n_samples, nv))
+
+
+def _diverged(plant: SerialPlant, y: Array, t: float, threshold: float) -> SimulationDiverged | None:
+    """The error to raise if the mechanical state is non-finite or beyond the threshold, else None."""
+    mech = y[: plant.size]
+    bad = np.flatnonzero(~np.isfinite(mech) | (np.abs(mech) > threshold))
+    if bad.size == 0:
+        return None
+    i = int(bad[0])
+    return SimulationDiverged(
+        f"simulation diverged at t = {t:.6g} s: {plant.names[i]} = {mech[i]!r} (non-finite or |value| > "
+        f"divergence_threshold = {threshold:g}); reduce dt, lower the gains or use integrator='rk4'"
+    )
+
+
+def integrate(
+    plant: SerialPlant,
+    controller: Any,
+    references: Sequence[Any],
+    y0: Array,
+    dt: float,
+    n_steps: int,
+    *,
+    method: str,
+    hold_every: int = 0,
+    threshold: float = 1e4,
+    record: Recorder,
+    on_progress: Callable[[int], None] | None = None,
+) -> Array:
+    """Integrate plant + controller over ``n_steps`` fixed steps of ``dt``; returns the final state.
+
+    Args:
+        plant: the plant (:class:`SerialPlant` or :class:`ClosedLoopPlant`).
+        controller: object with ``output(t, q, v, reference, x) -> (tau, x_dot)``.
+        references: reference samples; index ``2k`` (RK4) or ``k`` (Euler) is time ``k·dt``, RK4's
+            odd indices are the half steps.
+        y0: initial state ``[y_mech, x]``.
+        dt: step [s].
+        n_steps: number of steps.
+        method: ``"rk4"`` or ``"semi-implicit-euler"``.
+        hold_every: 0 for continuous control (the law at every stage); ``m > 0`` to evaluate it every
+            ``m`` steps and hold τ (zero-order hold), the controller state then advancing by forward
+            Euler at the control instants.
+        threshold: divergence bound on |q|, |v| (and tree coordinates).
+        record: filled with q, v, q̈, τ at ``t = k·dt``, k = 0..n_steps.
+        on_progress: called with the number of completed steps every 250 steps.
+
+    Raises:
+        SimulationDiverged: naming the time and the state component.
+    """
+    if method not in INTEGRATORS:
+        raise InvalidInput(f"integrator must be one of {list(INTEGRATORS)}, got {method!r}")
+    rk4 = method == "rk4"
+    stride = 2 if rk4 else 1
+    ms = plant.size
+    y = np.array(y0, dtype=float)
+    work = np.empty_like(y)
+    k1, k2, k3, k4 = (np.zeros_like(y) for _ in range(4))
+    tau = np.zeros(plant.n)
+    held_x_next = y[ms:].copy()
+    limit2 = threshold * threshold
+    half, sixth = 0.5 * dt, dt / 6.0
+    output = controller.output
+    rate = plant.rate
+    measure = plant.measure
+    sampled = hold_every > 0
+    period = hold_every * dt
+
+    def stage(t: float, ref: Any, state: Array, out: Array, control: bool) -> Array:
+        if control:
+            q, v = measure(state[:ms])
+            command, x_dot = output(t, q, v, ref, state[ms:])
+            tau[:] = command
+            out[ms:] = x_dot
+        return rate(t, state[:ms], tau, out[:ms])
+
+    for k in range(n_steps + 1):
+        t = k * dt
+        ref = references[stride * k]
+        control = not sampled or k % hold_every == 0
+        if sampled and control:
+            y[ms:] = held_x_next
+        accel = stage(t, ref, y, k1, control)
+        if sampled:
+            if control:
+                held_x_next = y[ms:] + period * k1[ms:]
+            k1[ms:] = 0.0
+        q, v = measure(y[:ms])
+        record.q[k], record.v[k], record.qdd[k], record.tau[k] = q, v, accel, tau
+        if k == n_steps:
+            break
+        continuous = not sampled
+        if rk4:
+            np.multiply(k1, half, out=work)
+            work += y
+            stage(t + half, references[2 * k + 1], work, k2, continuous)
+            np.multiply(k2, half, out=work)
+            work += y
+            stage(t + half, references[2 * k + 1], work, k3, continuous)
+            np.multiply(k3, dt, out=work)
+            work += y
+            stage(t + dt, references[2 * k + 2], work, k4, continuous)
+            if sampled:
+                k2[ms:] = k3[ms:] = k4[ms:] = 0.0
+            k2 += k3
+            k2 *= 2.0
+            k1 += k2
+            k1 += k4
+            k1 *= sixth
+            y += k1
+        else:  # semi-implicit (symplectic) Euler: v first, then q with the new v
+            n_half = ms // 2
+            y[n_half:] += dt * k1[n_half:]
+            y[:n_half] += dt * y[n_half:ms]
+        mech = y[:ms]
+        size2 = float(mech @ mech)
+        if not size2 < limit2:
+            error = _diverged(plant, y, t + dt, threshold)
+            if error is not None:  # else a false alarm: the norm exceeds the bound, no component does
+                raise error
+        if on_progress is not None and (k + 1) % 250 == 0:
+            on_progress(k + 1)
+    return y

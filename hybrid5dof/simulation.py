@@ -1,0 +1,269 @@
+"""Closed-loop simulation of a robot tracking a trajectory: :func:`simulate` → :class:`History`.
+
+Fixed-step integration (RK4 or semi-implicit Euler) of the plant's Pinocchio forward dynamics —
+or of the whole machine's constrained dynamics (``closed_loop=True``) — under a joint-space
+controller. By default the control law is evaluated at every integrator stage (continuous
+time, like the report's Simulink model); ``control_period=Ts`` instead samples it every ``Ts``
+and holds the command (a digital controller with zero-order hold).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._checks import as_finite_float
+from .errors import InfeasibleTrajectory, InvalidInput
+from .history import History, joint_units
+from .integrators import INTEGRATORS, ClosedLoopPlant, Recorder, SerialPlant, integrate
+from .params import Params
+
+__all__ = ["INTEGRATORS", "mass_perturbed", "simulate"]
+
+Array = NDArray[np.float64]
+
+
+def mass_perturbed(params: Params, error: float) -> Params:
+    """Parameters with every link mass and inertia (and the nut blocks) scaled by ``1 + error``.
+
+    The bodies become uniformly denser, so each stays physically consistent. Used to build a
+    wrong *plant* for robustness studies (the controller keeps the nominal model).
+
+    Args:
+        params: nominal parameter set.
+        error: relative mass error, > −1 (0.2 = 20 % heavier).
+
+    Raises:
+        InvalidInput: ``error`` is not finite or ≤ −1.
+    """
+    error = as_finite_float(error, "mass error")
+    if error <= -1.0:
+        raise InvalidInput(f"mass error must be > -1 (a relative change), got {error!r}")
+    factor = 1.0 + error
+    inertias = tuple(tuple(tuple(factor * x for x in row) for row in inertia) for inertia in params.link_inertias)
+    return params.replace(
+        link_masses=tuple(factor * m for m in params.link_masses),
+        link_inertias=inertias,
+        nut_block_mass=factor * params.nut_block_mass,
+    )
+
+
+def _check_feasible(robot: Any, trajectory: Any, dt: float, q_ref: Array, t: Array) -> None:
+    """Raise :class:`InfeasibleTrajectory` if the reference leaves the robot's joint limits."""
+    try:
+        from .feasibility import check
+    except ImportError:
+        check = None
+    if check is not None and getattr(robot, "params", None) is not None:
+        check(robot, trajectory, dt=dt).raise_if_infeasible()
+        return
+    lower, upper = robot.q_lower, robot.q_upper
+    for j, name in enumerate(robot.joint_names):
+        over = np.maximum(q_ref[:, j] - upper[j], lower[j] - q_ref[:, j])
+        worst = int(np.argmax(over))
+        if over[worst] > 1e-12:
+            raise InfeasibleTrajectory(
+                f"trajectory {trajectory.name!r} leaves the range of joint {j + 1} ({name}): "
+                f"q = {q_ref[worst, j]:.6g} at t = {t[worst]:.4g} s, limit [{lower[j]:.6g}, {upper[j]:.6g}]; "
+                "pass allow_limit_violations=True to run it anyway"
+            )
+
+
+def _reference_samples(trajectory: Any, times: Array, nv: int) -> tuple[Any, list[Any]]:
+    """The batched reference at ``times`` and one per-time sample object for the controller."""
+    batch = trajectory.joint(times)
+    for field in ("q", "qd", "qdd"):
+        value = np.asarray(getattr(batch, field))
+        if value.shape != (times.size, nv) or not np.all(np.isfinite(value)):
+            raise InvalidInput(f"trajectory.joint(t).{field} must be finite with shape ({times.size}, {nv}), "
+                               f"got shape {value.shape}")
+    sample_type = type(batch)
+    samples = [sample_type(q, qd, qdd) for q, qd, qdd in zip(batch.q, batch.qd, batch.qdd, strict=True)]
+    return batch, samples
+
+
+def _tool_poses(robot: Any, q: Array) -> Array:
+    """Tool poses (N, 4, 4): the closed form for the hybrid robot, Pinocchio otherwise."""
+    if robot.params is not None and robot.nq == 5:
+        from .kinematics import forward
+
+        return np.asarray(forward(q, robot.params))
+    import pinocchio as pin
+
+    data = robot.model.createData()
+    poses = np.empty((q.shape[0], 4, 4))
+    for i, qi in enumerate(q):
+        pin.framesForwardKinematics(robot.model, data, qi)
+        poses[i] = data.oMf[robot.tool_frame_id].homogeneous
+    return poses
+
+
+def _screw_records(robot: Any, q: Array, tau: Array) -> tuple[Array | None, Array | None]:
+    """Nut positions X1, X2 [m] and the screw forces F1, F2 [N] of τ1, τ2 (virtual work)."""
+    if robot.params is None:
+        return None, None
+    from .parallel import actuator_forces, to_actuators
+
+    x1, x2 = to_actuators(q[:, 0], q[:, 1], robot.params, check=False)
+    forces = actuator_forces(q[:, 1], tau[:, :2], robot.params)
+    return np.column_stack([x1, x2]), np.asarray(forces)
+
+
+def _steps(duration: float, dt: float, control_period: float | None) -> tuple[int, int]:
+    n_steps = round(duration / dt)
+    if n_steps < 1 or abs(n_steps * dt - duration) > 1e-6 * dt + 1e-12 * duration:
+        raise InvalidInput(f"duration = {duration!r} s must be a positive multiple of dt = {dt!r} s")
+    if control_period is None:
+        return n_steps, 0
+    ratio = control_period / dt
+    hold = round(ratio)
+    if hold < 1 or abs(ratio - hold) > 1e-6:
+        raise InvalidInput(f"control_period = {control_period!r} s must be a positive multiple of dt = {dt!r} s")
+    return n_steps, hold
+
+
+def simulate(
+    robot: Any,
+    trajectory: Any,
+    controller: Any,
+    dt: float = 1e-3,
+    *,
+    duration: float | None = None,
+    integrator: str = "rk4",
+    plant: Any = None,
+    closed_loop: bool = False,
+    control_period: float | None = None,
+    q0: Any = None,
+    v0: Any = None,
+    disturbance: Callable[[float, Array, Array], Any] | None = None,
+    allow_limit_violations: bool = False,
+    progress: bool = False,
+    divergence_threshold: float = 1e4,
+) -> History:
+    """Simulate ``controller`` driving ``plant`` (default ``robot``) along ``trajectory``.
+
+    Args:
+        robot: the nominal :class:`hybrid5dof.Robot` (joint names, limits, tool frame).
+        trajectory: ``joint(t) -> JointSample`` (batched), with ``name``, ``duration``; Cartesian
+            ones also ``task(t)`` for the tool reference.
+        controller: ``output(t, q, v, reference, x) -> (tau, x_dot)``, ``n_states``,
+            ``initial_state``, ``reset``, ``describe``.
+        dt: integration step [s], > 0.
+        duration: simulated time [s], a multiple of ``dt``; the trajectory's duration by default.
+        integrator: ``"rk4"`` (4th order) or ``"semi-implicit-euler"`` (1st order, symplectic).
+        plant: the simulated robot (e.g. with perturbed parameters, see :func:`mass_perturbed`);
+            ``robot`` when ``None``. It must have the same joints.
+        closed_loop: integrate the whole machine with both parallel loops closed; τ1, τ2 are
+            sent to the screws as F1, F2 by virtual work.
+        control_period: ``None`` for continuous control; ``Ts`` (a multiple of dt) [s] for a
+            sampled controller with zero-order hold.
+        q0, v0: initial state (nv,); the reference's ``q(0)``, ``q̇(0)`` by default.
+        disturbance: ``disturbance(t, q, v) -> tau_ext`` (nv,) [N or N·m] added to the plant.
+        allow_limit_violations: run a trajectory that leaves the joint limits.
+        progress: show a tqdm progress bar.
+        divergence_threshold: bound on every |q|, |v| component (SI) beyond which the run stops.
+
+    Returns:
+        The :class:`History` of the run, sampled every ``dt``.
+
+    Raises:
+        InvalidInput: a bad argument (the message names it and the valid choices).
+        InfeasibleTrajectory: the reference leaves the joint limits (unless allowed).
+        SimulationDiverged: the state became non-finite or exceeded ``divergence_threshold``.
+    """
+    dt = as_finite_float(dt, "dt")
+    if dt <= 0.0:
+        raise InvalidInput(f"dt must be > 0 s, got {dt!r}")
+    if integrator not in INTEGRATORS:
+        raise InvalidInput(f"integrator must be one of {list(INTEGRATORS)}, got {integrator!r}")
+    if robot.nq != robot.nv:
+        raise InvalidInput(f"simulate needs nq == nv (no quaternion or continuous joints), got nq={robot.nq}, "
+                           f"nv={robot.nv}")
+    if getattr(trajectory, "nq", robot.nq) != robot.nq:
+        raise InvalidInput(f"trajectory has nq = {trajectory.nq}, the robot {robot.nq}")
+    plant = robot if plant is None else plant
+    if plant.nv != robot.nv or plant.joint_names != robot.joint_names:
+        raise InvalidInput(f"plant joints {plant.joint_names} differ from the robot's {robot.joint_names}")
+    threshold = as_finite_float(divergence_threshold, "divergence_threshold")
+    if threshold <= 0.0:
+        raise InvalidInput(f"divergence_threshold must be > 0, got {threshold!r}")
+    duration = trajectory.duration if duration is None else as_finite_float(duration, "duration")
+    period = None if control_period is None else as_finite_float(control_period, "control_period")
+    n_steps, hold = _steps(duration, dt, period)
+    if disturbance is not None and not callable(disturbance):
+        raise InvalidInput(f"disturbance must be callable(t, q, v) -> tau_ext, got {disturbance!r}")
+
+    rk4 = integrator == "rk4"
+    stride = 2 if rk4 else 1
+    ref_times: Array = np.arange(stride * n_steps + 1, dtype=float) * (dt / stride)
+    batch, samples = _reference_samples(trajectory, ref_times, robot.nv)
+    t = ref_times[::stride].copy()
+    q_ref, qd_ref, qdd_ref = (np.array(np.asarray(getattr(batch, f))[::stride]) for f in ("q", "qd", "qdd"))
+    if not allow_limit_violations:
+        _check_feasible(robot, trajectory, dt, q_ref, t)
+
+    q_start = q_ref[0].copy() if q0 is None else robot.check_q(q0, "q0")
+    v_start = qd_ref[0].copy() if v0 is None else robot.check_v(v0, "v0")
+    model = ClosedLoopPlant(plant, disturbance) if closed_loop else SerialPlant(plant, disturbance)
+    controller.reset()
+    n_states = int(getattr(controller, "n_states", 0))
+    x0 = np.asarray(controller.initial_state(q_start, v_start, samples[0]), dtype=float).reshape(-1)
+    if x0.shape != (n_states,) or not np.all(np.isfinite(x0)):
+        raise InvalidInput(f"controller.initial_state must return a finite ({n_states},) array, got {x0!r}")
+    y0 = np.concatenate([model.initial_state(q_start, v_start), x0])
+    record = Recorder(n_steps + 1, robot.nv)
+
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=n_steps, unit="step", desc=f"simulate {trajectory.name}", leave=False)
+    done = [0]
+
+    def advance(steps: int) -> None:
+        if bar is not None:
+            bar.update(steps - done[0])
+        done[0] = steps
+
+    start = time.perf_counter()
+    try:
+        integrate(model, controller, samples, y0, dt, n_steps, method=integrator, hold_every=hold,
+                  threshold=threshold, record=record, on_progress=advance if bar is not None else None)
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - start
+    return _history(robot, plant, trajectory, controller, record, t, q_ref, qd_ref, qdd_ref, {
+        "integrator": integrator, "dt": dt, "control_period": period, "closed_loop": bool(closed_loop),
+        "wall_time_s": wall, "real_time_factor": (n_steps * dt) / wall if wall > 0 else math.inf,
+        "limit_violations_allowed": bool(allow_limit_violations), "disturbance": disturbance is not None,
+    })
+
+
+def _history(robot: Any, plant: Any, trajectory: Any, controller: Any, record: Recorder, t: Array,
+             q_ref: Array, qd_ref: Array, qdd_ref: Array, info: dict[str, Any]) -> History:
+    tool_ref = None
+    if hasattr(trajectory, "task"):
+        tool_ref = np.array(np.asarray(trajectory.task(t).p), dtype=float)
+    elif robot.params is not None:
+        tool_ref = _tool_poses(robot, q_ref)[:, :3, 3].copy()
+    screws, forces = _screw_records(robot, record.q, record.tau)
+    describe = controller.describe() if hasattr(controller, "describe") else {"name": str(controller)}
+    metadata = {
+        "trajectory": str(getattr(trajectory, "name", type(trajectory).__name__)),
+        "controller": str(describe.get("name", getattr(controller, "name", "controller"))),
+        "controller_params": describe,
+        "robot": str(robot.name),
+        "plant": "nominal model" if plant is robot else f"{plant.name} (perturbed plant)",
+        **info,
+    }
+    return History(
+        t=t, q=record.q, qd=record.v, qdd=record.qdd, tau=record.tau, q_ref=q_ref, qd_ref=qd_ref,
+        qdd_ref=qdd_ref, tool_pose=_tool_poses(robot, record.q), tool_ref=tool_ref, X=screws, F=forces,
+        joint_names=list(robot.joint_names), units=joint_units(robot.model), metadata=metadata,
+    )
