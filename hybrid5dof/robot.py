@@ -154,6 +154,31 @@ class Robot:
         pin.updateFramePlacements(self.model, self.data)
         return np.array(pin.getFrameJacobian(self.model, self.data, frame_index, REFERENCE_FRAMES[reference]))
 
+    def jacobian_derivative(
+        self, q: Any, v: Any, reference: str = "local_world_aligned", frame: str | None = None
+    ) -> Array:
+        """Time derivative dJ/dt of :meth:`jacobian` along velocity ``v``, shape (6, nv).
+
+        For every ``reference`` this is the exact time derivative of the matrix that
+        :meth:`jacobian` returns (checked against finite differences); with
+        ``"local_world_aligned"``, ``[p̈; ω̇] = J·a + J̇·v`` (classical frame-origin acceleration).
+
+        Args:
+            q: configuration, shape (nq,).
+            v: joint velocity, shape (nv,).
+            reference: ``"local_world_aligned"``, ``"local"`` or ``"world"``.
+            frame: frame name; the tool frame when ``None``.
+        """
+        if reference not in REFERENCE_FRAMES:
+            raise InvalidInput(f"reference must be one of {sorted(REFERENCE_FRAMES)}, got {reference!r}")
+        frame_index = self.tool_frame_id if frame is None else self.frame_id(frame)
+        q, v = self.check_q(q), self.check_v(v)
+        pin.computeJointJacobiansTimeVariation(self.model, self.data, q, v)
+        pin.updateFramePlacements(self.model, self.data)
+        return np.array(
+            pin.getFrameJacobianTimeVariation(self.model, self.data, frame_index, REFERENCE_FRAMES[reference])
+        )
+
     # -- dynamics (the core set; batched forms live in hybrid5dof.dynamics) --------------
     def mass_matrix(self, q: Any) -> Array:
         """Joint-space inertia matrix M(q) (CRBA, both triangles), shape (nv, nv)."""

@@ -4,5 +4,19 @@ against Pinocchio, and the closed-form inverse kinematics."""
 from __future__ import annotations
 
 from .forward import forward
+from .jacobian import (
+    jacobian_base,
+    jacobian_base_derivative,
+    jacobian_tool,
+    jacobian_tool_derivative,
+    joint_accelerations_from_task,
+)
 
-__all__ = ["forward"]
+__all__ = [
+    "forward",
+    "jacobian_base",
+    "jacobian_base_derivative",
+    "jacobian_tool",
+    "jacobian_tool_derivative",
+    "joint_accelerations_from_task",
+]
