@@ -1,0 +1,52 @@
+"""Reference trajectories: analytic position, velocity and acceleration at any time.
+
+* Joint space, any robot: :func:`quintic`, :func:`trapezoidal`, :func:`waypoint_spline`.
+* Tool-point paths of the hybrid robot (orientation held): :func:`line`, :func:`circle`
+  and the report's :func:`saddle` and :func:`lissajous` (SPEC §5); their joint motion
+  comes from the closed-form inverse kinematics and its exact derivatives.
+
+>>> from hybrid5dof import trajectory
+>>> path = trajectory.saddle()
+>>> path.task(0.0).p          # doctest: +SKIP
+array([ 0. , -0.4, -1.825])
+"""
+
+from __future__ import annotations
+
+from .base import CartesianTrajectory, JointSample, TaskSample, Trajectory, as_times
+from .inverse import joint_from_task
+from .joint import JointMove, quintic, trapezoidal
+from .paths import ArcPath, LinePath, circle, line
+from .report_paths import LISSAJOUS_DURATION, SADDLE_DURATION, Lissajous, Saddle, lissajous, saddle
+from .spline import SPLINE_KINDS, WaypointSpline, waypoint_spline
+from .timescaling import PROFILES, TimeScaling, named_scaling, polynomial_scaling, trapezoidal_scaling
+
+__all__ = [
+    "LISSAJOUS_DURATION",
+    "PROFILES",
+    "SADDLE_DURATION",
+    "SPLINE_KINDS",
+    "ArcPath",
+    "CartesianTrajectory",
+    "JointMove",
+    "JointSample",
+    "LinePath",
+    "Lissajous",
+    "Saddle",
+    "TaskSample",
+    "TimeScaling",
+    "Trajectory",
+    "WaypointSpline",
+    "as_times",
+    "circle",
+    "joint_from_task",
+    "line",
+    "lissajous",
+    "named_scaling",
+    "polynomial_scaling",
+    "quintic",
+    "saddle",
+    "trapezoidal",
+    "trapezoidal_scaling",
+    "waypoint_spline",
+]

@@ -1,0 +1,184 @@
+"""Trajectory base classes: samples, the joint-space and the Cartesian interface.
+
+A trajectory is analytic: :meth:`Trajectory.joint` returns position, velocity and
+acceleration at any time ``t`` (a scalar or an array of shape (N,)), so controllers and
+the simulator can query it at their own step without interpolation error.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple, TypeVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._checks import as_finite_float
+from ..errors import InvalidInput
+from ..params import REFERENCE, Params
+
+__all__ = ["CartesianTrajectory", "JointSample", "TaskSample", "Trajectory", "as_times"]
+
+Array = NDArray[np.float64]
+
+
+class JointSample(NamedTuple):
+    """Joint-space sample: shape (nq,) for a scalar time, (N, nq) for N times.
+
+    Attributes:
+        q: positions (m for prismatic, rad for revolute joints).
+        qd: velocities (m/s, rad/s).
+        qdd: accelerations (m/s², rad/s²).
+    """
+
+    q: Array
+    qd: Array
+    qdd: Array
+
+
+class TaskSample(NamedTuple):
+    """Tool-point sample in the base frame: shape (3,) for a scalar time, (N, 3) for N times.
+
+    Attributes:
+        p: position [m].
+        v: velocity [m/s].
+        a: acceleration [m/s²].
+    """
+
+    p: Array
+    v: Array
+    a: Array
+
+
+def as_times(t: Any) -> tuple[Array, bool]:
+    """Return ``t`` as a finite 1-D float array [s] and whether it was an array.
+
+    Raises:
+        InvalidInput: ``t`` is not a scalar or a 1-D array, or holds NaN/inf.
+    """
+    try:
+        times = np.asarray(t, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"t must be a number or a 1-D array of times in s, got {t!r}") from exc
+    if times.ndim > 1:
+        raise InvalidInput(f"t must be a scalar or have shape (N,), got shape {times.shape}")
+    if not np.all(np.isfinite(times)):
+        bad = int(np.argmax(~np.isfinite(times.reshape(-1))))
+        raise InvalidInput(f"t must be finite; entry {bad} is {times.reshape(-1)[bad]!r}")
+    return times.reshape(-1), times.ndim == 1
+
+
+_Sample = TypeVar("_Sample", JointSample, TaskSample)
+
+
+def _unbatch(sample: _Sample, batched: bool) -> _Sample:
+    """Drop the leading axis of every field when the query was a scalar time."""
+    return sample if batched else type(sample)(*(field[0] for field in sample))
+
+
+class Trajectory:
+    """A reference motion in joint space, defined for every time.
+
+    Subclasses implement :meth:`_joint` on a 1-D time array. For ``t`` outside
+    ``[0, duration]`` a point-to-point move holds its end state (zero velocity and
+    acceleration); a formula path (e.g. the Lissajous) evaluates its formula.
+
+    Attributes:
+        name: a short human-readable name.
+        duration: length of the motion [s] (≥ 0).
+        nq: number of joint coordinates.
+    """
+
+    name: str
+    duration: float
+    nq: int
+
+    def __init__(self, name: str, duration: float, nq: int) -> None:
+        self.name = name
+        self.duration = as_finite_float(duration, "duration")
+        if self.duration < 0.0:
+            raise InvalidInput(f"duration must be ≥ 0 s, got {self.duration!r}")
+        self.nq = int(nq)
+
+    def joint(self, t: Any) -> JointSample:
+        """Joint positions, velocities and accelerations at time(s) ``t`` [s].
+
+        Args:
+            t: a scalar or an array of shape (N,).
+
+        Returns:
+            A :class:`JointSample` of shape (nq,) or (N, nq) per field.
+        """
+        times, batched = as_times(t)
+        return _unbatch(self._joint(times), batched)
+
+    def _joint(self, times: Array) -> JointSample:
+        raise NotImplementedError
+
+    def times(self, dt: float) -> Array:
+        """Sample times 0, dt, 2·dt, …, duration [s] (the last one is exactly ``duration``).
+
+        Raises:
+            InvalidInput: ``dt`` is not a positive finite number.
+        """
+        step = as_finite_float(dt, "dt")
+        if step <= 0.0:
+            raise InvalidInput(f"dt must be > 0 s, got {step!r}")
+        count = int(np.floor(self.duration / step + 1e-9))
+        grid = np.arange(count + 1, dtype=float) * step
+        if self.duration - grid[-1] > 1e-9 * max(step, self.duration):
+            grid = np.append(grid, self.duration)
+        else:
+            grid[-1] = self.duration
+        return grid
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.name!r}, duration={self.duration:g} s, nq={self.nq})"
+
+
+class CartesianTrajectory(Trajectory):
+    """A tool-point path of the hybrid robot with the tool orientation held fixed.
+
+    Subclasses implement :meth:`_task`; joint space follows from the closed-form inverse
+    kinematics (``hybrid5dof.trajectory.joint_from_task``), exact to rounding.
+
+    Attributes:
+        psi: held ψ = φ2 + φ4, the tool's heading angle [rad].
+        phi5: held φ5 [rad].
+        params: parameter set used for the inverse kinematics.
+    """
+
+    psi: float
+    phi5: float
+
+    def __init__(self, name: str, duration: float, *, psi: float = 0.0, phi5: float = 0.0,
+                 params: Params | None = None) -> None:
+        super().__init__(name, duration, 5)
+        self.psi = as_finite_float(psi, "psi")
+        self.phi5 = as_finite_float(phi5, "phi5")
+        if params is not None and not isinstance(params, Params):
+            raise InvalidInput(f"params must be a hybrid5dof.Params, got {type(params).__name__}")
+        self.params = REFERENCE if params is None else params
+
+    def task(self, t: Any) -> TaskSample:
+        """Tool-point position, velocity and acceleration in the base frame at ``t`` [s].
+
+        Returns:
+            A :class:`TaskSample` of shape (3,) or (N, 3) per field (m, m/s, m/s²).
+        """
+        times, batched = as_times(t)
+        return _unbatch(self._task(times), batched)
+
+    def _task(self, times: Array) -> TaskSample:
+        raise NotImplementedError
+
+    def _joint(self, times: Array) -> JointSample:
+        from .inverse import joint_from_task
+
+        return joint_from_task(self._task(times), times, self.psi, self.phi5, self.params)
+
+    def check_reachable(self, samples: int = 2001) -> None:
+        """Raise :class:`UnreachablePose` if the path leaves the workspace on a dense grid.
+
+        Called by the constructors so that an impossible path fails where it is built.
+        """
+        self._joint(np.linspace(0.0, self.duration, samples))
