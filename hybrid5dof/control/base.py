@@ -1,0 +1,154 @@
+"""The :class:`Controller` interface shared by every joint-space controller, and gain checks.
+
+A controller is a (possibly dynamic) map from the *measured* joint state and the reference
+to joint efforts. Internal continuous states (integrators, filters, motor currents) are owned
+by the simulator, which integrates ``x_dot`` together with the robot; :meth:`Controller.output`
+is therefore pure in ``(t, q, v, reference, x)`` and may be called at any sub-step.
+
+``reference`` is any object with attributes ``q``, ``qd``, ``qdd`` (each shape (nv,)), e.g.
+``hybrid5dof.trajectory.JointSample``. Units follow the joints: m, m/s, m/s² for prismatic
+joints, rad, rad/s, rad/s² for revolute ones; efforts in N or N·m.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._checks import as_vector
+from ..errors import InvalidInput
+
+__all__ = ["Controller", "ReferenceLike", "as_gain", "check_reference", "model_viscous_friction", "plain_gain"]
+
+Array = NDArray[np.float64]
+
+
+class ReferenceLike(Protocol):
+    """What a controller reads from a reference sample (duck-typed ``JointSample``)."""
+
+    q: Any
+    qd: Any
+    qdd: Any
+
+
+def as_gain(value: Any, size: int, name: str, *, allow_zero: bool = False) -> Array:
+    """Return a gain as a finite array of shape (size,), broadcasting a scalar.
+
+    Args:
+        value: a scalar or a sequence of ``size`` per-joint values.
+        size: number of joints.
+        name: the gain's name, used in error messages.
+        allow_zero: accept 0 (otherwise gains must be strictly positive).
+
+    Raises:
+        InvalidInput: wrong shape, non-numeric, NaN/inf or a non-positive (negative) entry.
+    """
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"{name} must be a number or a sequence of {size} numbers, got {value!r}") from exc
+    if array.ndim == 0:
+        array = np.full(size, float(array))
+    if array.shape != (size,):
+        raise InvalidInput(f"{name} must be a scalar or have shape ({size},) (one per joint), got shape {array.shape}")
+    for i, entry in enumerate(array):
+        bad = not np.isfinite(entry) or entry < 0.0 or (entry == 0.0 and not allow_zero)
+        if bad:
+            bound = "≥ 0" if allow_zero else "> 0"
+            raise InvalidInput(f"{name}[{i}] = {entry!r} is invalid: gains must be finite and {bound}")
+    return array
+
+
+def check_reference(reference: Any, size: int) -> tuple[Array, Array, Array]:
+    """Return ``(q, qd, qdd)`` of a reference sample as finite (size,) arrays.
+
+    Raises:
+        InvalidInput: a field is missing, has the wrong shape or holds NaN/inf.
+    """
+    fields = []
+    for field in ("q", "qd", "qdd"):
+        if not hasattr(reference, field):
+            raise InvalidInput(
+                f"reference must have attributes q, qd, qdd (a JointSample); "
+                f"{type(reference).__name__} has no {field!r}"
+            )
+        fields.append(as_vector(getattr(reference, field), size, f"reference.{field}"))
+    return fields[0], fields[1], fields[2]
+
+
+class Controller:
+    """Base class of the joint-space controllers.
+
+    Subclasses set :attr:`name` and :attr:`n_states` and implement :meth:`output`
+    (and :meth:`initial_state` when ``n_states > 0``).
+
+    Attributes:
+        name: a short human-readable name (used in plots and reports).
+        n_states: number of internal continuous states the simulator integrates.
+        nv: number of joints the controller drives.
+    """
+
+    name: str = "controller"
+    n_states: int = 0
+    nv: int = 0
+
+    def reset(self) -> None:
+        """Forget any cached data (the controllers here keep none: their state is ``x``)."""
+
+    def initial_state(self, q: Any, v: Any, reference: Any) -> Array:
+        """Internal state at the start time, shape (n_states,).
+
+        Args:
+            q: measured joint positions at t0, shape (nv,).
+            v: measured joint velocities at t0, shape (nv,).
+            reference: the reference sample at t0.
+        """
+        return np.zeros(self.n_states)
+
+    def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
+        """Joint efforts and the internal state derivative.
+
+        Args:
+            t: time [s].
+            q: measured joint positions, shape (nv,).
+            v: measured joint velocities, shape (nv,).
+            reference: reference sample at ``t`` (``.q``, ``.qd``, ``.qdd``, each (nv,)).
+            x: internal state, shape (n_states,).
+
+        Returns:
+            ``(tau, x_dot)``: efforts, shape (nv,) [N or N·m], and dx/dt, shape (n_states,).
+        """
+        raise NotImplementedError
+
+    def describe(self) -> dict[str, Any]:
+        """The controller's name and gains as plain Python values (for logs and reports)."""
+        return {"name": self.name}
+
+    def check_state(self, x: Any) -> Array:
+        """Return ``x`` as a finite (n_states,) array or raise :class:`InvalidInput`."""
+        return as_vector(x, self.n_states, "x (controller state)")
+
+    def __repr__(self) -> str:
+        gains = ", ".join(f"{k}={v}" for k, v in self.describe().items() if k != "name")
+        return f"{type(self).__name__}({gains})"
+
+
+def plain_gain(gain: Array) -> float | list[float]:
+    """A gain for :meth:`Controller.describe`: one float when all joints share it, else a list."""
+    if np.all(gain == gain[0]):
+        return float(gain[0])
+    return [float(g) for g in gain]
+
+
+def model_viscous_friction(robot: Any) -> Array:
+    """The viscous friction coefficients the controller's model believes in, shape (nv,).
+
+    Taken from ``robot.params.viscous_friction`` for the hybrid robot, zeros for other robots
+    (Pinocchio models carry no friction the dynamics functions use).
+    """
+    params = getattr(robot, "params", None)
+    if params is None:
+        return np.zeros(robot.nv)
+    return np.asarray(params.viscous_friction, dtype=float)

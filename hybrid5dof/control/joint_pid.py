@@ -1,0 +1,170 @@
+"""Independent-joint PID: the report's DC-motor position loop on every joint (SPEC §6).
+
+Each joint ``j`` is driven by an identical DC motor through a gear of ratio ``G_j`` (rad of
+motor per m of a prismatic joint, e.g. ``2π/lead`` for a ball screw, or rad per rad of a
+revolute one). Motor angle ``θ_j = G_j q_j``; per joint the controller integrates
+
+* the prefilter ``r_f``: ṙ_f = a (G qd − r_f)      (``a = 25 rad/s``; optional),
+* the integrator ``x_I``: ẋ_I = e, with ``e = r_f − G q`` [rad of motor],
+* the derivative filter ``x_D``: ẋ_D = N (e − x_D),
+* the armature current ``i``: La di/dt = V − Ra i − Kb G q̇,  ``V = P e + I x_I + D N (e − x_D)``,
+
+and applies the joint effort ``τ = G Km i``. State layout: ``x = [x_I, x_D, i, r_f]``, each
+block (nv,) (``r_f`` only with the prefilter).
+
+**Rotor inertia and damping are part of the plant**, not of this controller: the rotor turns
+rigidly with the joint, so it adds ``G² J`` of armature and ``G² b`` of viscous friction to each
+joint. :meth:`IndependentJointPID.plant_params` returns a parameter set with them added
+(``rotor_inertia`` becomes Pinocchio's armature; the simulator must apply ``viscous_friction``).
+With the default gears (1000 rad/m, 100 rad/rad) the reflected rotor inertia dominates the
+robot's own joint inertia (1e4 kg vs 121.5 kg on φ1), so every joint behaves close to the
+report's single-motor design and the robot's coupling acts as a load torque the integral
+action rejects. The derivative filter makes the system stiff (a pole near −N = −11197 rad/s):
+integrate with a stiff method or an explicit step below ≈ 2.5e-4 s (see :attr:`fastest_rate`).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .base import Array, Controller, as_gain, check_reference, plain_gain
+from .dc_motor import REPORT_MOTOR, REPORT_PID, DCMotor, PIDGains
+
+__all__ = ["PRISMATIC_GEAR", "REVOLUTE_GEAR", "IndependentJointPID"]
+
+#: Default gear of a prismatic joint [rad/m] (a 6.3 mm-lead ball screw). Assumption.
+PRISMATIC_GEAR = 1000.0
+#: Default gear of a revolute joint [rad/rad]. Assumption.
+REVOLUTE_GEAR = 100.0
+
+
+def _default_gears(robot: Any) -> Array:
+    """One gear per joint from its Pinocchio type (prismatic or revolute)."""
+    gears = []
+    for joint in list(robot.model.joints)[1:]:
+        kind = joint.shortname()
+        gears.append(PRISMATIC_GEAR if ("Prismatic" in kind or kind.startswith("JointModelP")) else REVOLUTE_GEAR)
+    return np.array(gears, dtype=float)
+
+
+class IndependentJointPID(Controller):
+    """The report's PID + DC motor on every joint (decentralised, model-free but for a gravity preload).
+
+    Args:
+        robot: the controller's robot model (only its size, joint types and, for the
+            optional start-up preload, its gravity are used).
+        gear_ratio: motor rad per joint unit, scalar or (nv,), > 0; by default
+            :data:`PRISMATIC_GEAR` / :data:`REVOLUTE_GEAR` per joint type.
+        motor: the motor of every joint (SPEC §6 values by default).
+        pid: the PID gains and prefilter pole (SPEC §6 values by default).
+        prefilter: filter each joint reference by ``a/(s + a)``.
+        preload_gravity: start with the integrator and current holding the model's gravity
+            (a bumpless start); otherwise start from zero current.
+
+    Raises:
+        InvalidInput: a gear ratio is non-finite, non-positive or of the wrong shape.
+    """
+
+    def __init__(
+        self,
+        robot: Any,
+        gear_ratio: Any = None,
+        *,
+        motor: DCMotor = REPORT_MOTOR,
+        pid: PIDGains = REPORT_PID,
+        prefilter: bool = True,
+        preload_gravity: bool = True,
+    ) -> None:
+        self.robot = robot
+        self.nv = int(robot.nv)
+        self.gear = _default_gears(robot) if gear_ratio is None else as_gain(gear_ratio, self.nv, "gear_ratio")
+        self.motor = motor
+        self.pid = pid
+        self.prefilter = bool(prefilter)
+        self.preload_gravity = bool(preload_gravity)
+        self.n_states = (4 if self.prefilter else 3) * self.nv
+        self.name = "independent-joint PID"
+
+    # -- what the plant must include ------------------------------------------------------
+    @property
+    def armature(self) -> Array:
+        """Rotor inertia reflected to the joints, ``G² J`` [kg or kg·m²], shape (nv,)."""
+        return self.gear**2 * self.motor.J
+
+    @property
+    def viscous_friction(self) -> Array:
+        """Rotor damping reflected to the joints, ``G² b`` [N·s/m or N·m·s/rad], shape (nv,)."""
+        return self.gear**2 * self.motor.b
+
+    @property
+    def fastest_rate(self) -> float:
+        """Magnitude of the fastest controller pole ≈ N [rad/s] (for choosing an integration step)."""
+        return float(max(self.pid.N, self.motor.Ra / self.motor.La))
+
+    def plant_params(self, params: Any) -> Any:
+        """``params`` (a :class:`hybrid5dof.Params`) with the reflected rotor inertia and damping added."""
+        return params.replace(
+            rotor_inertia=tuple(float(a) for a in np.asarray(params.rotor_inertia) + self.armature),
+            viscous_friction=tuple(float(b) for b in np.asarray(params.viscous_friction) + self.viscous_friction),
+        )
+
+    # -- the controller -------------------------------------------------------------------
+    def _split(self, x: Array) -> tuple[Array, Array, Array, Array | None]:
+        n = self.nv
+        x_i, x_d, current = x[:n], x[n : 2 * n], x[2 * n : 3 * n]
+        return x_i, x_d, current, (x[3 * n :] if self.prefilter else None)
+
+    def initial_state(self, q: Any, v: Any, reference: Any) -> Array:
+        """Prefilter at rest on the start reference, derivative term at zero, current holding gravity."""
+        q = self.robot.check_q(q)
+        v = self.robot.check_v(v)
+        qd, _, _ = check_reference(reference, self.nv)
+        target = self.gear * qd
+        error = target - self.gear * q
+        m = self.motor
+        current = self.robot.gravity(q) / (self.gear * m.Km) if self.preload_gravity else np.zeros(self.nv)
+        voltage = m.Ra * current + m.Kb * self.gear * v  # di/dt = 0 at t0
+        integrator = (voltage - self.pid.P * error) / self.pid.I
+        blocks = [integrator, error, current] + ([target] if self.prefilter else [])
+        return np.concatenate(blocks)
+
+    def voltages(self, q: Array, reference: Any, x: Array) -> Array:
+        """Motor voltages ``V`` [V], shape (nv,)."""
+        return self._voltage_and_derivatives(q, reference, x)[0]
+
+    def _voltage_and_derivatives(self, q: Array, reference: Any, x: Array) -> tuple[Array, Array, Array, Array]:
+        qd, _, _ = check_reference(reference, self.nv)
+        x_i, x_d, _, r_f = self._split(x)
+        target = self.gear * qd
+        error = (target if r_f is None else r_f) - self.gear * q
+        p = self.pid
+        voltage = p.P * error + p.I * x_i + p.D * p.N * (error - x_d)
+        r_dot = np.zeros(0) if r_f is None else p.prefilter_pole * (target - r_f)
+        return voltage, error, p.N * (error - x_d), r_dot
+
+    def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
+        """Joint efforts ``G Km i`` [N or N·m] and the state derivative, shapes (nv,), (n_states,)."""
+        q = self.robot.check_q(q)
+        v = self.robot.check_v(v)
+        x = self.check_state(x)
+        voltage, error, xd_dot, r_dot = self._voltage_and_derivatives(q, reference, x)
+        current = self._split(x)[2]
+        m = self.motor
+        i_dot = (voltage - m.Ra * current - m.Kb * self.gear * v) / m.La
+        tau = self.gear * m.Km * current
+        return tau, np.concatenate([error, xd_dot, i_dot, r_dot])
+
+    def describe(self) -> dict[str, Any]:
+        """Name, gears, motor and PID constants."""
+        m, p = self.motor, self.pid
+        return {
+            "name": self.name,
+            "gear_ratio": plain_gain(self.gear),
+            "motor": {"J": m.J, "b": m.b, "Km": m.Km, "Kb": m.Kb, "Ra": m.Ra, "La": m.La},
+            "pid": {"P": p.P, "I": p.I, "D": p.D, "N": p.N},
+            "prefilter_pole": p.prefilter_pole if self.prefilter else None,
+        }
+
+
