@@ -4,6 +4,7 @@ against Pinocchio, and the closed-form inverse kinematics."""
 from __future__ import annotations
 
 from .forward import forward
+from .inverse import ApproximateIK, inverse
 from .jacobian import (
     jacobian_base,
     jacobian_base_derivative,
@@ -11,9 +12,13 @@ from .jacobian import (
     jacobian_tool_derivative,
     joint_accelerations_from_task,
 )
+from .position_ik import inverse_position
 
 __all__ = [
+    "ApproximateIK",
     "forward",
+    "inverse",
+    "inverse_position",
     "jacobian_base",
     "jacobian_base_derivative",
     "jacobian_tool",

@@ -1,0 +1,212 @@
+"""Closed-form inverse kinematics of a full tool pose (SPEC §4), verified by the FK.
+
+φ3 = −L0 − pz; φ2 = −asin(px/L1) or π + asin(px/L1); φ1 = −py − L1 cos φ2;
+φ5 = atan2(−√2 R31, −(R32 + R33)); φ4 = atan2(R22 − R23, R13 − R12) − φ2.
+A reachable pose has exactly these two solutions (modulo 2π on φ4, φ5); only the first
+can lie inside the reference φ2 limits. The report's eqs. 3 and 6 give spurious branches
+and never check that the orientation is reachable (R32 − R33 = 1); this module does.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Literal, overload
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._checks import as_finite_float, as_matrix, as_vector
+from ..errors import Hybrid5dofError, InvalidInput, UnreachablePose
+from ..params import JOINT_NAMES, REFERENCE, Params
+from .forward import forward
+from .orientation import nearest_reachable_rotation, orientation_angles
+
+__all__ = ["ApproximateIK", "check_rigid_transform", "inverse"]
+
+Array = NDArray[np.float64]
+
+_TWO_PI = 2.0 * math.pi
+_REACH_SLACK = 1e-12
+_PERIODIC = (3, 4)  # φ4, φ5: continuous joints, defined modulo 2π
+
+
+@dataclass(frozen=True)
+class ApproximateIK:
+    """Result of :func:`inverse` with ``approximate=True``.
+
+    Attributes:
+        solutions: joint vectors (5,) reaching ``reachable_T`` exactly.
+        residual_angle: geodesic angle between the requested and the reached orientation [rad].
+        reachable_T: the closest reachable pose (same position), 4×4.
+    """
+
+    solutions: list[Array]
+    residual_angle: float
+    reachable_T: Array
+
+
+def check_rigid_transform(T: Any, tol: float = 1e-9) -> Array:
+    """Return ``T`` as a float 4×4 rigid transform or raise :class:`InvalidInput`.
+
+    Args:
+        T: homogeneous transform, shape (4, 4); a ``pinocchio.SE3`` is accepted too.
+        tol: tolerance on orthonormality, det R = 1 and the last row [0, 0, 0, 1].
+    """
+    if hasattr(T, "homogeneous"):
+        T = T.homogeneous
+    T = as_matrix(T, (4, 4), "T")
+    R = T[:3, :3]
+    if np.max(np.abs(T[3] - [0.0, 0.0, 0.0, 1.0])) > tol:
+        raise InvalidInput(f"T is not a homogeneous transform: its last row is {T[3].tolist()}, expected [0, 0, 0, 1]")
+    orthogonality = float(np.max(np.abs(R.T @ R - np.eye(3))))
+    if orthogonality > tol:
+        raise InvalidInput(f"T's rotation block is not orthonormal: max |RᵀR − I| = {orthogonality:.3g} > {tol:.3g}")
+    det = float(np.linalg.det(R))
+    if abs(det - 1.0) > tol:
+        raise InvalidInput(f"T's rotation block has det = {det:.6g}; a rotation needs det = +1 (reflections refused)")
+    return T
+
+
+def _wrap(angle: float) -> float:
+    """Wrap to (−π, π]."""
+    return math.pi - (math.pi - angle) % _TWO_PI
+
+
+def _place(angle: float, reference: float, lower: float, upper: float) -> float:
+    """Shift ``angle`` by 2πk to be nearest ``reference``, inside [lower, upper] if possible."""
+    value = angle + _TWO_PI * round((reference - angle) / _TWO_PI)
+    if lower <= value <= upper:
+        return value
+    shifts = []
+    if math.isfinite(lower):
+        shifts.append(math.ceil((lower - angle) / _TWO_PI))
+    if math.isfinite(upper):
+        shifts.append(math.floor((upper - angle) / _TWO_PI))
+    inside = [angle + _TWO_PI * k for k in shifts if lower <= angle + _TWO_PI * k <= upper]
+    return min(inside, key=lambda v: abs(v - reference)) if inside else value
+
+
+def _limit_violations(q: Array, p: Params) -> list[str]:
+    lower, upper = p.lower, p.upper
+    messages = []
+    for joint in range(5):
+        value = q[joint]
+        if not lower[joint] <= value <= upper[joint]:
+            excess = lower[joint] - value if value < lower[joint] else value - upper[joint]
+            unit = "m" if joint in (0, 2) else "rad"
+            degrees = f" ({math.degrees(value):.3f}°)" if unit == "rad" else ""
+            messages.append(
+                f"{JOINT_NAMES[joint]} = {value:.6g} {unit}{degrees} is outside [{lower[joint]:.6g}, "
+                f"{upper[joint]:.6g}] {unit} by {excess:.6g} {unit}"
+            )
+    return messages
+
+
+def _branches(T: Array, p: Params) -> list[tuple[str, Array]]:
+    """The exact solutions of a reachable pose, φ4 and φ5 wrapped to (−π, π]."""
+    px, py, pz = T[:3, 3]
+    ratio = px / p.L1
+    if abs(ratio) > 1.0 + _REACH_SLACK:
+        raise UnreachablePose(
+            f"tool point {T[:3, 3].tolist()} m is out of reach: |px| = {abs(px):.6g} m exceeds the arm length "
+            f"L1 = {p.L1:.6g} m by {abs(px) - p.L1:.6g} m"
+        )
+    principal = -math.asin(max(-1.0, min(1.0, ratio)))
+    psi, phi5 = orientation_angles(T[:3, :3])
+    branches: list[tuple[str, Array]] = []
+    for label, phi2 in (("phi2 = -asin(px/L1)", principal), ("phi2 = pi + asin(px/L1)", _wrap(math.pi - principal))):
+        if branches and abs(_wrap(phi2 - branches[0][1][1])) < 1e-12:
+            continue  # |px| = L1: the two roots coincide
+        q = np.array([-py - p.L1 * math.cos(phi2), phi2, -p.L0 - pz, _wrap(psi - phi2), _wrap(phi5)])
+        branches.append((label, q))
+    return branches
+
+
+def _verify(q: Array, T: Array, p: Params, tol: float) -> None:
+    error = forward(q, p) - T
+    rotation_error, position_error = float(np.max(np.abs(error[:3, :3]))), float(np.max(np.abs(error[:3, 3])))
+    if rotation_error > tol or position_error > tol * max(1.0, float(np.max(np.abs(T[:3, 3])))):
+        raise Hybrid5dofError(
+            f"internal check failed: FK of the IK solution {q.tolist()} misses the target by "
+            f"{rotation_error:.3g} (rotation entries) and {position_error:.3g} m; please report this"
+        )
+
+
+@overload
+def inverse(
+    T: Any, params: Params | None = ..., *, within_limits: bool = ..., seed: Any = ...,
+    approximate: Literal[False] = ..., tol: float = ...,
+) -> list[Array]: ...
+@overload
+def inverse(
+    T: Any, params: Params | None = ..., *, within_limits: bool = ..., seed: Any = ...,
+    approximate: Literal[True], tol: float = ...,
+) -> ApproximateIK: ...
+def inverse(
+    T: Any,
+    params: Params | None = None,
+    *,
+    within_limits: bool = True,
+    seed: Any = None,
+    approximate: bool = False,
+    tol: float = 1e-9,
+) -> list[Array] | ApproximateIK:
+    """Every exact joint solution of a tool pose, each verified by the closed-form FK.
+
+    Args:
+        T: target tool pose in the base frame, 4×4 homogeneous transform [m] or ``pinocchio.SE3``.
+        params: parameter set (reference when ``None``).
+        within_limits: return only solutions inside the joint limits (else both φ2 branches).
+        seed: a joint vector (5,); φ4, φ5 of each solution are then shifted by 2πk to be
+            nearest the seed and solutions are ordered nearest first (continuous trajectories).
+            Without a seed φ4, φ5 are wrapped to (−π, π].
+        approximate: if the orientation is not reachable, solve for the closest reachable
+            orientation at the same position and return an :class:`ApproximateIK`.
+        tol: tolerance on the rigid-transform checks, on the distance to the reachable
+            orientation family [rad] and on the FK verification.
+
+    Returns:
+        A list of joint vectors (5,) [φ1 m, φ2 rad, φ3 m, φ4 rad, φ5 rad]; with
+        ``approximate=True`` an :class:`ApproximateIK` instead.
+
+    Raises:
+        InvalidInput: T not a finite 4×4 rigid transform (shape, NaN, non-orthonormal,
+            det ≠ 1, bad last row), or a bad seed/tol.
+        UnreachablePose: orientation outside the reachable family R32 − R33 = 1 (with the
+            angular distance; unless ``approximate``), |px| > L1, or no solution inside the
+            joint limits (each joint that leaves its range and by how much).
+    """
+    p = REFERENCE if params is None else params
+    tol = as_finite_float(tol, "tol")
+    if tol <= 0.0:
+        raise InvalidInput(f"tol must be > 0, got {tol!r}")
+    T = check_rigid_transform(T, tol)
+    seed_q = None if seed is None else as_vector(seed, 5, "seed")
+    reachable_R, residual = nearest_reachable_rotation(T[:3, :3])
+    if residual > tol and not approximate:
+        raise UnreachablePose(
+            f"orientation is outside the reachable family of the 5-DOF arm: R32 − R33 = "
+            f"{T[2, 1] - T[2, 2]:.9g} (must be 1); the nearest reachable orientation is "
+            f"{residual:.6g} rad ({math.degrees(residual):.4f}°) away (use approximate=True to accept it)"
+        )
+    target = T.copy()
+    target[:3, :3] = reachable_R
+    solutions, rejected = [], []
+    for label, q in _branches(target, p):
+        for joint in _PERIODIC:
+            reference = q[joint] if seed_q is None else seed_q[joint]
+            q[joint] = _place(q[joint], reference, p.lower[joint], p.upper[joint])
+        _verify(q, target, p, tol)
+        violations = _limit_violations(q, p)
+        if within_limits and violations:
+            rejected.append(f"branch {label}: " + "; ".join(violations))
+        else:
+            solutions.append(q)
+    if not solutions:
+        raise UnreachablePose(f"pose has no solution inside the joint limits: {' | '.join(rejected)}")
+    if seed_q is not None:
+        solutions.sort(key=lambda q: float(np.linalg.norm(q - seed_q)))
+    if approximate:
+        return ApproximateIK(solutions, residual, target)
+    return solutions

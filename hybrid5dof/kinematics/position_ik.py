@@ -1,0 +1,117 @@
+"""Vectorised position inverse kinematics with a prescribed tool orientation (SPEC §4).
+
+The tool point depends only on φ1, φ2, φ3 (p = [−L1 sin φ2, −φ1 − L1 cos φ2, −φ3 − L0]),
+so a point fixes them; the orientation is then chosen through ψ = φ2 + φ4 and φ5.
+Only the principal branch φ2 = −asin(px/L1) is returned: the other root, π + asin(px/L1),
+lies beyond the parallel pair's singularity at |φ2| = 90°.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._checks import as_batch
+from ..errors import InvalidInput, UnreachablePose
+from ..params import JOINT_NAMES, REFERENCE, Params
+
+__all__ = ["inverse_position"]
+
+Array = NDArray[np.float64]
+
+# |px| may exceed L1 by rounding only (points computed by FK at |φ2| = 90°).
+_REACH_SLACK = 1e-12
+
+
+def _per_point(value: Any, n: int, name: str) -> Array:
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"{name} must be numeric, got {value!r}") from exc
+    if array.ndim > 1 or (array.ndim == 1 and array.shape[0] != n):
+        raise InvalidInput(f"{name} must be a scalar or have shape ({n},), got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise InvalidInput(f"{name} must be finite (NaN and inf are refused), got {array!r}")
+    return np.broadcast_to(array, (n,))
+
+
+def inverse_position(
+    points: Any,
+    psi: Any = 0.0,
+    phi5: Any = 0.0,
+    params: Params | None = None,
+    *,
+    within_limits: bool = True,
+    strict: bool = False,
+) -> tuple[Array, Any]:
+    """Joint vectors that put the tool point at ``points`` with orientation (ψ, φ5).
+
+    Args:
+        points: tool point(s) in the base frame [m], shape (3,) or (N, 3).
+        psi: tool heading ψ = φ2 + φ4 [rad], scalar or shape (N,); φ4 = ψ − φ2 (not wrapped,
+            so a continuous ψ(t) gives a continuous φ4(t)).
+        phi5: angle of the 45° joint [rad], scalar or shape (N,).
+        params: parameter set (reference when ``None``).
+        within_limits: include the joint limits in ``reachable``.
+        strict: raise on the first unreachable point instead of flagging it.
+
+    Returns:
+        ``(q, reachable)``: q [φ1 m, φ2 rad, φ3 m, φ4 rad, φ5 rad] of shape (5,) or (N, 5), and
+        a bool (or (N,) bool mask). Points with |px| > L1 have no solution: their rows are NaN
+        and False. With ``within_limits`` rows outside the joint limits are False but keep
+        their (out-of-limit) values.
+
+    Raises:
+        InvalidInput: wrong shapes, NaN or inf.
+        UnreachablePose: only with ``strict``; names the first failing point, joint, value, range.
+    """
+    p = REFERENCE if params is None else params
+    pts, batched = as_batch(points, 3, "points")
+    n = pts.shape[0]
+    psi_n, phi5_n = _per_point(psi, n, "psi"), _per_point(phi5, n, "phi5")
+    px, py, pz = pts.T
+    ratio = px / p.L1
+    solvable = np.abs(ratio) <= 1.0 + _REACH_SLACK
+    with np.errstate(invalid="ignore"):
+        phi2 = -np.arcsin(np.clip(ratio, -1.0, 1.0))
+    q = np.empty((n, 5))
+    q[:, 0] = -py - p.L1 * np.cos(phi2)
+    q[:, 1] = phi2
+    q[:, 2] = -p.L0 - pz
+    q[:, 3] = psi_n - phi2
+    q[:, 4] = phi5_n
+    q[~solvable] = np.nan
+    reachable = solvable.copy()
+    if within_limits:
+        with np.errstate(invalid="ignore"):
+            inside = np.all((q >= p.lower) & (q <= p.upper), axis=1)
+        reachable &= inside
+    if strict and not np.all(reachable):
+        _raise_first_failure(pts, q, solvable, p)
+    if batched:
+        return q, reachable
+    return q[0], bool(reachable[0])
+
+
+def _raise_first_failure(pts: Array, q: Array, solvable: Array, p: Params) -> None:
+    lower, upper = p.lower, p.upper
+    for index in range(pts.shape[0]):
+        if not solvable[index]:
+            px = pts[index, 0]
+            raise UnreachablePose(
+                f"point {index} {pts[index].tolist()} m is unreachable: |px| = {abs(px):.6g} m exceeds the "
+                f"arm length L1 = {p.L1:.6g} m by {abs(px) - p.L1:.6g} m"
+            )
+        for joint in range(5):
+            value = q[index, joint]
+            if not lower[joint] <= value <= upper[joint]:
+                excess = lower[joint] - value if value < lower[joint] else value - upper[joint]
+                unit = "m" if joint in (0, 2) else "rad"
+                extra = f" ({math.degrees(value):.3f}°)" if unit == "rad" else ""
+                raise UnreachablePose(
+                    f"point {index} {pts[index].tolist()} m needs {JOINT_NAMES[joint]} = {value:.6g} {unit}{extra}, "
+                    f"outside its range [{lower[joint]:.6g}, {upper[joint]:.6g}] {unit} by {excess:.6g} {unit}"
+                )
