@@ -82,7 +82,7 @@ def check_serial_limits(q: Array, params: Params) -> None:
         if bad.size:
             unit = "m" if j in (0, 2) else "rad"
             raise JointLimitViolation(
-                f"{JOINT_NAMES[j]} = {column[bad[0]]!r} {unit} (sample {bad[0]}) is outside its range "
+                f"{JOINT_NAMES[j]} = {float(column[bad[0]])!r} {unit} (sample {bad[0]}) is outside its range "
                 f"[{lower[j]:.6g}, {upper[j]:.6g}] {unit}; pass check_limits=False to allow it"
             )
     x1, x2 = serial_to_actuators(q[:, 0], q[:, 1], params)
@@ -95,7 +95,7 @@ def _check_stroke(x: Array, params: Params) -> None:
         bad = np.flatnonzero((x[:, leg] < x_min) | (x[:, leg] > x_max))
         if bad.size:
             raise JointLimitViolation(
-                f"X{leg + 1} = {x[bad[0], leg]!r} m (sample {bad[0]}) is outside the screw stroke "
+                f"X{leg + 1} = {float(x[bad[0], leg])!r} m (sample {bad[0]}) is outside the screw stroke "
                 f"[{x_min:.6g}, {x_max:.6g}] m; pass check_limits=False to allow it"
             )
 
