@@ -9,6 +9,7 @@ hang on the fixed base and leave the serial dynamics untouched.
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -17,6 +18,7 @@ from numpy.typing import NDArray
 
 from . import description
 from ._checks import as_vector
+from .dynamics import JointFriction, check_mass_matrix, check_model_inertias, fast_pair, fast_triple, fast_vector
 from .errors import InvalidInput, ModelError
 from .params import JOINT_NAMES, REFERENCE, Params
 
@@ -181,29 +183,95 @@ class Robot:
 
     # -- dynamics (the core set; batched forms live in hybrid5dof.dynamics) --------------
     def mass_matrix(self, q: Any) -> Array:
-        """Joint-space inertia matrix M(q) (CRBA, both triangles), shape (nv, nv)."""
-        M = pin.crba(self.model, self.data, self.check_q(q))
-        return np.array(np.triu(M) + np.triu(M, 1).T)
+        """Joint-space inertia matrix M(q) (CRBA, both triangles, rotor inertia included), shape (nv, nv)."""
+        # The Python binding of crba copies the upper triangle into the lower one.
+        return pin.crba(self.model, self.data, fast_vector(q, self._q_shape, "q"))
 
     def coriolis_matrix(self, q: Any, v: Any) -> Array:
         """Coriolis/centrifugal matrix C(q, v) with Ṁ − 2C skew-symmetric, shape (nv, nv)."""
-        return np.array(pin.computeCoriolisMatrix(self.model, self.data, self.check_q(q), self.check_v(v)))
+        q, v = fast_pair(q, v, self._q_shape, self._v_shape)
+        return pin.computeCoriolisMatrix(self.model, self.data, q, v)
 
     def gravity(self, q: Any) -> Array:
-        """Generalised gravity g(q), shape (nv,) (joint efforts that hold the robot still)."""
-        return np.array(pin.computeGeneralizedGravity(self.model, self.data, self.check_q(q)))
+        """Generalised gravity g(q) = ∂V/∂q, shape (nv,) (joint efforts that hold the robot still)."""
+        return pin.computeGeneralizedGravity(self.model, self.data, fast_vector(q, self._q_shape, "q"))
+
+    # Inputs go through dynamics.fast_vector: a float64 ndarray of the right shape costs one
+    # finiteness test; anything else is converted and checked by _checks.as_vector.
+    # Rotor inertia is Pinocchio's model.armature, so crba/rnea/aba/kinetic energy include it.
+    _friction: JointFriction | None = None
+
+    @cached_property
+    def _q_shape(self) -> tuple[int]:
+        return (self.nq,)
+
+    @cached_property
+    def _v_shape(self) -> tuple[int]:
+        return (self.nv,)
+
+    @property
+    def friction(self) -> JointFriction:
+        """Joint friction applied by the dynamics methods (:class:`hybrid5dof.dynamics.JointFriction`).
+
+        Defaults to ``params.viscous_friction`` / ``params.coulomb_friction`` for the hybrid
+        robot and to no friction for other robots; assign a ``JointFriction`` to change it.
+        """
+        friction = self._friction
+        if friction is None:
+            params = self.params
+            friction = JointFriction.zero(self.nv) if params is None else JointFriction.from_params(params)
+            self._friction = friction
+        return friction
+
+    @friction.setter
+    def friction(self, friction: JointFriction) -> None:
+        if not isinstance(friction, JointFriction) or friction.nv != self.nv:
+            raise InvalidInput(f"friction must be a JointFriction over {self.nv} joints, got {friction!r}")
+        self._friction = friction
+
+    def friction_torque(self, v: Any) -> Array:
+        """Friction efforts τ_f(v) = b ⊙ v + F_c ⊙ tanh(v / v_s), shape (nv,) [N or N·m]."""
+        return self.friction.torque(fast_vector(v, self._v_shape, "v"))
 
     def nonlinear_effects(self, q: Any, v: Any) -> Array:
-        """C(q, v)·v + g(q), shape (nv,)."""
-        return np.array(pin.nonLinearEffects(self.model, self.data, self.check_q(q), self.check_v(v)))
+        """h(q, v) = C(q, v)·v + g(q) + τ_f(v), shape (nv,), so that τ = M a + h."""
+        q, v = fast_pair(q, v, self._q_shape, self._v_shape)
+        h = pin.nonLinearEffects(self.model, self.data, q, v)
+        if not self.friction.is_zero:
+            h += self.friction.torque(v)
+        return h
 
     def inverse_dynamics(self, q: Any, v: Any, a: Any) -> Array:
-        """Joint efforts τ = M a + C v + g (RNEA), shape (nv,)."""
-        return np.array(pin.rnea(self.model, self.data, self.check_q(q), self.check_v(v), self.check_v(a, "a")))
+        """Joint efforts τ = M a + C v + g + τ_f(v) (RNEA plus friction), shape (nv,) [N or N·m]."""
+        q, v, a = fast_triple(q, v, a, self._q_shape, self._v_shape, "a")
+        tau = pin.rnea(self.model, self.data, q, v, a)
+        if not self.friction.is_zero:
+            tau += self.friction.torque(v)
+        return tau
 
     def forward_dynamics(self, q: Any, v: Any, tau: Any) -> Array:
-        """Joint accelerations from efforts (ABA), shape (nv,)."""
-        return np.array(pin.aba(self.model, self.data, self.check_q(q), self.check_v(v), self.check_v(tau, "tau")))
+        """Joint accelerations a = M⁻¹(τ − τ_f(v) − C v − g) (ABA), shape (nv,) [m/s² or rad/s²].
+
+        The exact inverse of :meth:`inverse_dynamics`, friction included.
+        """
+        q, v, tau = fast_triple(q, v, tau, self._q_shape, self._v_shape, "tau")
+        if not self.friction.is_zero:
+            tau = tau - self.friction.torque(v)
+        return pin.aba(self.model, self.data, q, v, tau)
+
+    def kinetic_energy(self, q: Any, v: Any) -> float:
+        """Kinetic energy T = ½ vᵀ M(q) v [J] (rotor inertia included)."""
+        q, v = fast_pair(q, v, self._q_shape, self._v_shape)
+        return float(pin.computeKineticEnergy(self.model, self.data, q, v))
+
+    def potential_energy(self, q: Any) -> float:
+        """Gravitational potential energy V(q) = −Σ mᵢ g·cᵢ [J], with g = ``model.gravity``.
+
+        Zero of potential energy: every centre of mass cᵢ on the plane through the base-frame
+        origin normal to gravity (z0 = 0 for the hybrid robot, so V = Σ mᵢ |g| zᵢ and V < 0
+        below the base). Bodies fixed to the base are left out (constant).
+        """
+        return float(pin.computePotentialEnergy(self.model, self.data, fast_vector(q, self._q_shape, "q")))
 
 
 def _serial_reference_locks(full: pin.Model, params: Params) -> np.ndarray:
@@ -252,4 +320,9 @@ def load(params: Params | None = None) -> Robot:
     model.name = "hybrid5dof"
     model.gravity.linear = np.array([0.0, 0.0, -p.gravity])
     model.armature = np.array(p.rotor_inertia, dtype=float)
-    return Robot(model, "tool", visual_model=visual, collision_model=collision, params=p, name="hybrid5dof")
+    # Params validated itself at construction; re-check what Pinocchio will actually use
+    # (it never validates inertias, and a singular M makes ABA return NaN).
+    check_model_inertias(model)
+    robot = Robot(model, "tool", visual_model=visual, collision_model=collision, params=p, name="hybrid5dof")
+    check_mass_matrix(robot)
+    return robot
