@@ -70,7 +70,7 @@ def _check_feasible(robot: Any, trajectory: Any, dt: float, q_ref: Array, t: Arr
             raise InfeasibleTrajectory(
                 f"trajectory {trajectory.name!r} leaves the range of joint {j + 1} ({name}): "
                 f"q = {q_ref[worst, j]:.6g} at t = {t[worst]:.4g} s, limit [{lower[j]:.6g}, {upper[j]:.6g}]; "
-                "pass allow_limit_violations=True to run it anyway"
+                "pass allow_limit_violations=True (CLI: --allow-limit-violations) to run it anyway"
             )
 
 

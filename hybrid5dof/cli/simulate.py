@@ -1,0 +1,155 @@
+"""``hybrid5dof simulate``: run a trajectory under a controller and write CSV, NPZ, PNGs, summary.
+
+Example::
+
+    hybrid5dof simulate --trajectory saddle --controller computed-torque --out out/saddle
+    hybrid5dof simulate --trajectory saddle --controller sliding-mode --mass-error 0.2 --json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidInput
+
+__all__ = ["CONTROLLERS", "TRAJECTORIES", "build_controller", "build_trajectory", "register", "run", "write_outputs"]
+
+TRAJECTORIES = ("saddle", "lissajous")
+CONTROLLERS = ("computed-torque", "pd-gravity", "sliding-mode", "joint-pid")
+
+
+def build_trajectory(name: str, params: Any = None) -> Any:
+    """The named reference trajectory (see :data:`TRAJECTORIES`)."""
+    from .. import trajectory
+
+    if name == "saddle":
+        return trajectory.saddle(params)
+    if name == "lissajous":
+        return trajectory.lissajous(params)
+    raise InvalidInput(f"unknown trajectory {name!r}; choices: {list(TRAJECTORIES)}")
+
+
+def build_controller(name: str, robot: Any, traj: Any, kp: float | None = None, kd: float | None = None) -> Any:
+    """The named controller on the nominal ``robot`` (see :data:`CONTROLLERS`).
+
+    ``kp`` [1/s²] and ``kd`` [1/s] set the bandwidth: computed torque uses them directly
+    (default 25, 10: the report's double pole at −5 rad/s); sliding mode takes Λ = Kd = kd/2
+    when ``kd`` is given (its own defaults otherwise); PD + gravity scales them by each joint's
+    inertia at the start, ``Kp_i = kp·M_ii(q0)`` (default 400, 40: ωn = 20 rad/s); the joint
+    PID ignores them (the report's motor loop).
+    """
+    from .. import control
+
+    if name == "computed-torque":
+        return control.ComputedTorque(robot, kp=25.0 if kp is None else kp, kd=10.0 if kd is None else kd)
+    if name == "pd-gravity":
+        inertia = np.diag(robot.mass_matrix(traj.joint(0.0).q))
+        return control.PDGravity(robot, kp=(400.0 if kp is None else kp) * inertia,
+                                 kd=(40.0 if kd is None else kd) * inertia)
+    if name == "sliding-mode":
+        if kd is None:
+            return control.SlidingMode(robot)
+        return control.SlidingMode(robot, lam=0.5 * kd, kd=0.5 * kd)
+    if name == "joint-pid":
+        return control.IndependentJointPID(robot)
+    raise InvalidInput(f"unknown controller {name!r}; choices: {list(CONTROLLERS)}")
+
+
+def write_outputs(history: Any, out: Path, *, html: str | None = None) -> dict[str, Any]:
+    """Write ``history.csv``, ``history.npz``, the PNGs, ``summary.json`` and ``summary.txt``.
+
+    Returns:
+        The summary dict with an added ``files`` entry (paths as strings).
+    """
+    from .. import plots
+
+    out.mkdir(parents=True, exist_ok=True)
+    files = [history.to_csv(out / "history.csv"), history.to_npz(out / "history.npz")]
+    files += plots.save_all(history, out)
+    if html is not None:
+        files.append(export_html(history, Path(html)))
+    summary = history.summary()
+    summary["files"] = [str(f) for f in files] + [str(out / "summary.json"), str(out / "summary.txt")]
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str))
+    (out / "summary.txt").write_text(history.summary_text() + "\n")
+    return summary
+
+
+def export_html(history: Any, path: Path) -> Path:
+    """Standalone meshcat animation of the run (needs :mod:`hybrid5dof.viz`)."""
+    try:
+        from ..viz import export_html as viz_export
+    except ImportError as exc:
+        raise InvalidInput(f"--html needs hybrid5dof.viz (its export_html could not be imported: {exc})") from exc
+    path.parent.mkdir(parents=True, exist_ok=True)
+    result = viz_export(history, path)
+    return Path(result) if result is not None else path
+
+
+def run(args: argparse.Namespace, *, progress: bool) -> Any:
+    """Build robot, plant, trajectory and controller from parsed flags and simulate; returns the History."""
+    from ..robot import load
+    from ..simulation import mass_perturbed, simulate
+
+    robot = load()
+    plant = None
+    if args.mass_error:
+        assert robot.params is not None
+        plant = load(mass_perturbed(robot.params, args.mass_error))
+    traj = build_trajectory(args.trajectory)
+    controller = build_controller(args.controller, robot, traj, args.kp, args.kd)
+    history = simulate(
+        robot, traj, controller, args.dt, duration=args.duration, integrator=args.integrator, plant=plant,
+        closed_loop=args.closed_loop, control_period=args.control_period,
+        allow_limit_violations=args.allow_limit_violations, progress=progress,
+    )
+    if args.mass_error:
+        history.metadata["plant"] = f"link masses and inertias ×{1.0 + args.mass_error:g} (controller nominal)"
+    return history
+
+
+def _run(args: argparse.Namespace) -> int:
+    history = run(args, progress=not args.no_progress and not args.json)
+    summary = write_outputs(history, Path(args.out), html=args.html)
+    if args.json:
+        print(json.dumps(summary, indent=2, default=str))
+    else:
+        print(history.summary_text())
+        print(f"wrote {len(summary['files'])} files to {args.out}/")
+    sys.stdout.flush()
+    return 0
+
+
+def add_simulation_flags(parser: argparse.ArgumentParser) -> None:
+    """The flags shared by ``simulate`` (and reused by ``demo``)."""
+    parser.add_argument("--dt", type=float, default=1e-3, help="integration step [s] (default 1e-3)")
+    parser.add_argument("--integrator", choices=["rk4", "semi-implicit-euler"], default="rk4")
+    parser.add_argument("--duration", type=float, default=None, help="simulated time [s] (default: whole trajectory)")
+    parser.add_argument("--mass-error", type=float, default=0.0,
+                        help="relative mass/inertia error of the plant, e.g. 0.2 for +20 %% (controller nominal)")
+    parser.add_argument("--control-period", type=float, default=None,
+                        help="sampled control with zero-order hold every TS s (a multiple of --dt)")
+    parser.add_argument("--closed-loop", action="store_true", help="simulate the whole machine with closed loops")
+    parser.add_argument("--kp", type=float, default=None, help="position gain [1/s²] (see docs per controller)")
+    parser.add_argument("--kd", type=float, default=None, help="velocity gain [1/s]")
+    parser.add_argument("--allow-limit-violations", action="store_true",
+                        help="run a trajectory that leaves the joint limits (e.g. the Lissajous)")
+    parser.add_argument("--html", default=None, metavar="FILE", help="also write a standalone 3D animation")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``simulate`` command."""
+    parser = subparsers.add_parser("simulate", help="simulate a controller tracking a trajectory")
+    parser.add_argument("--trajectory", choices=TRAJECTORIES, default="saddle")
+    parser.add_argument("--controller", choices=CONTROLLERS, default="computed-torque")
+    parser.add_argument("--out", default="out/simulate", help="output directory (default out/simulate)")
+    parser.add_argument("--json", action="store_true", help="print the metrics as JSON on stdout")
+    add_simulation_flags(parser)
+    parser.set_defaults(func=_run)
