@@ -118,7 +118,7 @@ class ClosedLoopRobot:
             lk.check_serial_limits(q[None, 6:], self.params)
             x_min, x_max = self.params.screw_stroke
             for name in ("X1", "X2"):
-                x = q[lk.TREE_JOINTS.index(name)]
+                x = float(q[lk.TREE_JOINTS.index(name)])
                 if not x_min <= x <= x_max:
                     raise JointLimitViolation(
                         f"{name} = {x!r} m is outside the screw stroke [{x_min:.6g}, {x_max:.6g}] m; "

@@ -1,0 +1,230 @@
+"""Closed-loop dynamics of the whole machine against the serial model, hand formulas and physics."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from conftest import any_v, in_limit_q
+from hypothesis import given, settings
+
+import hybrid5dof
+from hybrid5dof import InvalidInput, InvalidParameters, JointLimitViolation
+from hybrid5dof.closed_loop import load_closed_loop
+from hybrid5dof.params import REFERENCE
+
+ACTUATED = [0, 3, 8, 9, 10]  # X1, X2, phi3, phi4, phi5 in the tree order
+MASSLESS = REFERENCE.replace(nut_block_mass=0.0)
+
+
+@pytest.fixture(scope="module")
+def loop():
+    return load_closed_loop()
+
+
+@pytest.fixture(scope="module")
+def loop_massless():
+    return load_closed_loop(MASSLESS)
+
+
+def _screw_jacobian(phi2: float, L3: float) -> np.ndarray:
+    """∂X/∂φ of SPEC §4, written out here: X_i = φ1 ∓ (L3/2) tan φ2."""
+    k = L3 / (2 * math.cos(phi2) ** 2)
+    return np.array([[1.0, -k], [1.0, k]])
+
+
+def _clip(q: np.ndarray) -> np.ndarray:
+    q = q.copy()
+    q[1] = float(np.clip(q[1], -0.9, 0.9))
+    return q
+
+
+@pytest.mark.parametrize("gravity", [9.81, 3.0])
+def test_massless_nuts_give_the_virtual_work_map_of_the_serial_model(gravity):
+    params = MASSLESS.replace(gravity=gravity, rotor_inertia=(0.0, 0.0, 0.3, 0.2, 0.1))
+    loop, serial = load_closed_loop(params), hybrid5dof.load(params)
+
+    @given(q=in_limit_q(), v=any_v(), a=any_v())
+    @settings(max_examples=40)
+    def check(q, v, a):
+        efforts = loop.inverse_dynamics(q, v, a)
+        tau = serial.inverse_dynamics(q, v, a)
+        forces = np.linalg.solve(_screw_jacobian(q[1], params.L3).T, tau[:2])
+        np.testing.assert_allclose(efforts[:2], forces, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(efforts[2:], tau[2:], rtol=0, atol=1e-8)
+
+    check()
+
+
+@given(q=in_limit_q(), v=any_v(), a=any_v())
+@settings(max_examples=40)
+def test_reference_masses_add_the_nut_and_block_inertia(loop, robot, q, v, a):
+    """Hand calculation: nut + block translate with Ẍ_i; each block turns with β̈ = −φ̈2."""
+    p = REFERENCE
+    m_nut_block = p.nut_block_mass  # nut and block both ride the screw
+    m_block = p.nut_block_mass * p.block_mass_fraction
+    bx, by, _ = p.block_size
+    izz_block = m_block * (bx**2 + by**2) / 12.0  # solid box about its vertical axis
+    c, t = math.cos(q[1]), math.tan(q[1])
+    half = p.L3 / 2
+    # Ẍ_i = d²/dt² [φ1 ∓ (L3/2) tan φ2] = φ̈1 ∓ (L3/2)(sec²φ2 φ̈2 + 2 sec²φ2 tan φ2 φ̇2²)
+    tan_dd = a[1] / c**2 + 2 * t / c**2 * v[1] ** 2
+    x_dd = np.array([a[0] - half * tan_dd, a[0] + half * tan_dd])
+    # the two blocks' rotation: kinetic energy 2·½ Izz φ̇2², i.e. a φ2 effort 2 Izz φ̈2,
+    # carried by the screws through the loop like the serial τ2
+    tau = robot.inverse_dynamics(q, v, a)
+    tau_12 = tau[:2] + np.array([0.0, 2 * izz_block * a[1]])
+    expected = np.linalg.solve(_screw_jacobian(q[1], p.L3).T, tau_12) + m_nut_block * x_dd
+    efforts = loop.inverse_dynamics(q, v, a)
+    np.testing.assert_allclose(efforts[:2], expected, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(efforts[2:], tau[2:], rtol=0, atol=1e-8)
+
+
+@given(q=in_limit_q(), v=any_v(), a=any_v())
+@settings(max_examples=30)
+def test_forward_then_inverse_dynamics_round_trip(loop, q, v, a):
+    q = _clip(q)
+    q_tree, v_tree, a_tree = loop.tree_state(q, v, a)
+    efforts = loop.inverse_dynamics(q, v, a)
+    a_back, wrenches = loop.constrained_dynamics(q_tree, v_tree, efforts)
+    np.testing.assert_allclose(a_back, a_tree, rtol=0, atol=1e-7 * max(1.0, np.abs(a_tree).max()))
+    # and the other way: arbitrary efforts → accelerations → the same efforts
+    forces = np.array([300.0, -200.0, 50.0, 3.0, -2.0]) * (1 + v[0])
+    a_fd = loop.forward_dynamics(q_tree, v_tree, forces)
+    np.testing.assert_allclose(loop.inverse_dynamics(q, v, a_fd[6:]), forces, rtol=1e-8, atol=1e-6)
+    # the least-squares closure wrenches agree with Pinocchio's λ in the planar components
+    solved = loop.constraint_forces(q, v, a)
+    assert solved.residual < 1e-8 * max(1.0, np.abs(efforts).max())
+    planar = [0, 1, 5, 6, 7, 11]  # fx, fy, mz of each leg (the rest are redundant, ~0)
+    np.testing.assert_allclose(solved.wrenches[planar], wrenches[planar], rtol=0,
+                               atol=1e-6 * max(1.0, np.abs(wrenches).max()))
+    assert np.abs(wrenches[[2, 3, 4, 8, 9, 10]]).max() < 1e-5 * max(1.0, np.abs(wrenches).max())
+
+
+def test_closure_wrenches_by_hand_statics(loop_massless):
+    """φ2 = 0, massless nuts, the turntable stack accelerated along φ1 (−y0) at 2 m/s².
+
+    Hand statics: the screws together push the 121.5 kg stack, F1 + F2 = 121.5·2 N. The massless
+    block + slider of leg i carry no force along the slide (x) and no moment about the block
+    pivot, so at the marker (L3/2 from the pivot, towards the centre): f_x = 0, |f_y| = F_i and
+    m_z = ∓(L3/2)·f_y (leg 1 slides along +x, leg 2 along −x).
+    """
+    q, a = np.array([0.5, 0.0, 0.6, 0.0, 0.0]), np.array([2.0, 0.0, 0.0, 0.0, 0.0])
+    efforts = loop_massless.inverse_dynamics(q, np.zeros(5), a)
+    assert efforts[0] + efforts[1] == pytest.approx(121.5 * 2.0, rel=1e-12)
+    solved = loop_massless.constraint_forces(q, np.zeros(5), a)
+    assert solved.residual < 1e-9
+    half = REFERENCE.L3 / 2
+    for leg, sign in ((0, -1.0), (1, 1.0)):
+        force, moment = solved.wrenches[6 * leg : 6 * leg + 3], solved.wrenches[6 * leg + 3 : 6 * leg + 6]
+        assert abs(force[0]) < 1e-9
+        assert abs(force[1]) == pytest.approx(efforts[leg], rel=1e-10)
+        assert moment[2] == pytest.approx(sign * half * force[1], rel=1e-10)
+
+
+def _desired(t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    centre = np.array([0.8, 0.0, 0.6, 0.0, 0.0])
+    amplitude = np.array([0.6, 0.6, 0.4, 1.0, 1.0])
+    omega = np.array([0.5, 0.8, 0.6, 0.7, 0.9])
+    s, c = np.sin(omega * t), np.cos(omega * t)
+    return centre + amplitude * s, amplitude * omega * c, -amplitude * omega**2 * s
+
+
+def test_twelve_second_motion_keeps_the_loops_closed(loop):
+    """RK4, dt = 2 ms (6000 steps, ~3 s), efforts = closed-loop ID feed-forward + actuator PD (zero-order hold)."""
+    dt, steps = 2e-3, 6000
+    q_tree, v_tree, _ = loop.tree_state(*_desired(0.0))
+    worst_closure, worst_tracking = 0.0, 0.0
+    for k in range(steps):
+        qd, vd, ad = _desired(k * dt)
+        efforts = loop.inverse_dynamics(qd, vd, ad)
+        efforts += 400.0 * (loop.tree_configuration(qd)[ACTUATED] - q_tree[ACTUATED])
+        efforts += 40.0 * (loop.actuator_rates(qd, vd) - v_tree[ACTUATED])
+
+        def rate(x, y, efforts=efforts):
+            return y, loop.forward_dynamics(x, y, efforts)
+
+        k1 = rate(q_tree, v_tree)
+        k2 = rate(q_tree + dt / 2 * k1[0], v_tree + dt / 2 * k1[1])
+        k3 = rate(q_tree + dt / 2 * k2[0], v_tree + dt / 2 * k2[1])
+        k4 = rate(q_tree + dt * k3[0], v_tree + dt * k3[1])
+        q_tree = q_tree + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        v_tree = v_tree + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        if k % 50 == 49:
+            residual = loop.closure_residual(q_tree)
+            worst_closure = max(worst_closure, residual.position.max())
+            worst_tracking = max(worst_tracking, np.abs(q_tree[6:] - _desired((k + 1) * dt)[0]).max())
+    assert worst_closure < 1e-9
+    assert loop.closure_residual(q_tree).angle.max() < 1e-9
+    assert worst_tracking < 2e-3  # the feed-forward is exact; the ZOH costs a fraction of a mm/mrad
+
+
+def test_unactuated_loop_conserves_energy(loop):
+    """Efforts 0, no friction: the parallel pair swings and the ram falls freely (limits off).
+
+    RK4, dt = 1 ms, 1.5 s. Tolerance: 1e-9 of the energy exchanged (potential energy drops by
+    ~2.5 kJ while the kinetic energy starts at ~9 J).
+    """
+    q0 = np.array([0.8, 0.1, 0.5, 0.3, -0.2])
+    q_tree, v_tree, _ = loop.tree_state(q0, np.array([0.4, 0.5, 0.0, 0.8, -1.5]), np.zeros(5))
+
+    def energy(x, y):
+        return loop.kinetic_energy(x, y) + loop.potential_energy(x)
+
+    def rate(x, y):
+        return y, loop.forward_dynamics(x, y, np.zeros(5), check_limits=False)
+
+    e0, pe0, dt, drift = energy(q_tree, v_tree), loop.potential_energy(q_tree), 1e-3, 0.0
+    for _ in range(1500):
+        k1 = rate(q_tree, v_tree)
+        k2 = rate(q_tree + dt / 2 * k1[0], v_tree + dt / 2 * k1[1])
+        k3 = rate(q_tree + dt / 2 * k2[0], v_tree + dt / 2 * k2[1])
+        k4 = rate(q_tree + dt * k3[0], v_tree + dt * k3[1])
+        q_tree = q_tree + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        v_tree = v_tree + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        drift = max(drift, abs(energy(q_tree, v_tree) - e0))
+    exchanged = abs(loop.potential_energy(q_tree) - pe0)
+    assert exchanged > 1000.0  # the test really exchanges energy
+    assert drift < 1e-9 * exchanged
+    assert loop.closure_residual(q_tree).position.max() < 1e-9
+
+
+# -- rejections ---------------------------------------------------------------------------
+def test_invalid_parameters_and_settings_are_refused():
+    with pytest.raises(InvalidParameters, match=r"nut_block_mass must be ≥ 0 kg, got -1\.0"):
+        REFERENCE.replace(nut_block_mass=-1.0)
+    with pytest.raises(InvalidInput, match=r"params must be a hybrid5dof\.Params, got dict"):
+        load_closed_loop({"L3": 0.4})  # type: ignore[arg-type]
+    with pytest.raises(InvalidInput, match=r"mu must be > 0 .*got 0\.0"):
+        load_closed_loop(mu=0.0)
+    with pytest.raises(InvalidInput, match=r"baumgarte gains \(Kp, Kd\) must be ≥ 0, got \(-1\.0, 2\.0\)"):
+        load_closed_loop(baumgarte=(-1.0, 2.0))
+    with pytest.raises(InvalidInput, match=r"max_iter must be an integer ≥ 1, got 0"):
+        load_closed_loop(max_iter=0)
+    with pytest.raises(InvalidInput, match=r"refinements must be an integer ≥ 0, got -1"):
+        load_closed_loop(refinements=-1)
+
+
+def test_dynamics_refuse_bad_input(loop):
+    q_tree = loop.tree_configuration([0.5, 0.2, 0.6, 0.0, 0.0])
+    with pytest.raises(JointLimitViolation, match=r"phi2 = 1\.2 rad \(sample 0\) is outside its range"):
+        loop.inverse_dynamics([0.5, 1.2, 0.6, 0, 0], np.zeros(5), np.zeros(5))
+    assert np.all(np.isfinite(loop.inverse_dynamics([0.5, 1.2, 0.6, 0, 0], np.zeros(5), np.zeros(5),
+                                                    check_limits=False)))
+    bad = q_tree.copy()
+    bad[0] = 3.0
+    with pytest.raises(JointLimitViolation, match=r"X1 = 3\.0 m is outside the screw stroke \[-0\.48, 2\.08\] m"):
+        loop.forward_dynamics(bad, np.zeros(11), np.zeros(5))
+    bad = q_tree.copy()
+    bad[8] = 1.5
+    with pytest.raises(JointLimitViolation, match=r"phi3 = 1\.5 m"):
+        loop.forward_dynamics(bad, np.zeros(11), np.zeros(5))
+    with pytest.raises(InvalidInput, match=r"efforts must have shape \(5,\), got shape \(11,\)"):
+        loop.forward_dynamics(q_tree, np.zeros(11), np.zeros(11))
+    with pytest.raises(InvalidInput, match=r"v_tree must be finite; entry \(3,\) is nan"):
+        loop.forward_dynamics(q_tree, np.array([0, 0, 0, np.nan, 0, 0, 0, 0, 0, 0, 0]), np.zeros(5))
+    with pytest.raises(InvalidInput, match=r"a must have shape \(5,\)"):
+        loop.constraint_forces(np.zeros(5) + 0.1, np.zeros(5), np.zeros(4))
+    with pytest.raises(InvalidInput, match=r"q_tree must have shape \(11,\)"):
+        loop.to_serial(np.zeros(5), np.zeros(11))
