@@ -19,10 +19,11 @@ from .joint import JointMove, quintic, trapezoidal
 from .paths import ArcPath, LinePath, circle, line
 from .report_paths import LISSAJOUS_DURATION, SADDLE_DURATION, Lissajous, Saddle, lissajous, saddle
 from .spline import SPLINE_KINDS, WaypointSpline, waypoint_spline
-from .timescaling import PROFILES, TimeScaling, named_scaling, polynomial_scaling, trapezoidal_scaling
+from .timescaling import MIN_DURATION, PROFILES, TimeScaling, named_scaling, polynomial_scaling, trapezoidal_scaling
 
 __all__ = [
     "LISSAJOUS_DURATION",
+    "MIN_DURATION",
     "PROFILES",
     "SADDLE_DURATION",
     "SPLINE_KINDS",

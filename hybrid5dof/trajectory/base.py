@@ -63,7 +63,7 @@ def as_times(t: Any) -> tuple[Array, bool]:
         raise InvalidInput(f"t must be a scalar or have shape (N,), got shape {times.shape}")
     if not np.all(np.isfinite(times)):
         bad = int(np.argmax(~np.isfinite(times.reshape(-1))))
-        raise InvalidInput(f"t must be finite; entry {bad} is {times.reshape(-1)[bad]!r}")
+        raise InvalidInput(f"t must be finite; entry {bad} is {float(times.reshape(-1)[bad])!r}")
     return times.reshape(-1), times.ndim == 1
 
 

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 from .._checks import as_vector
 from ..errors import InvalidInput
 from .base import JointSample, Trajectory
-from .timescaling import TimeScaling, named_scaling, trapezoidal_scaling
+from .timescaling import MIN_DURATION, TimeScaling, named_scaling, trapezoidal_scaling
 
 __all__ = ["JointMove", "quintic", "trapezoidal"]
 
@@ -68,7 +68,7 @@ def _positive_limits(value: Any, size: int, name: str) -> Array:
     limits = as_vector(limits, size, name)
     if np.any(limits <= 0.0):
         i = int(np.argmax(limits <= 0.0))
-        raise InvalidInput(f"{name}[{i}] must be > 0, got {limits[i]!r}")
+        raise InvalidInput(f"{name}[{i}] must be > 0, got {float(limits[i])!r}")
     return np.array(limits)
 
 
@@ -99,7 +99,10 @@ def trapezoidal(q0: Any, q1: Any, v_max: Any, a_max: Any) -> JointMove:
         return JointMove(start, end, trapezoidal_scaling(0.0, 0.0), name="trapezoidal joint move")
     cruise_end = max(float(np.max(distance / speed)), np.sqrt(k))
     blend = k / cruise_end
-    # Rounding can put the triangular blend a hair above T/2; clamp to the exact triangle.
     duration = cruise_end + blend
+    if duration < MIN_DURATION:
+        # A move of ~1e-19 m or less: stretch the time axis (speeds and accelerations only drop).
+        blend, duration = blend * MIN_DURATION / duration, MIN_DURATION
+    # Rounding can put the triangular blend a hair above T/2; clamp to the exact triangle.
     return JointMove(start, end, trapezoidal_scaling(duration, min(blend, 0.5 * duration)),
                      name="trapezoidal joint move")

@@ -83,7 +83,9 @@ def waypoint_spline(times: Any, waypoints: Any, kind: str = "cubic") -> Waypoint
     steps = np.diff(t)
     if np.any(steps <= 0.0):
         i = int(np.argmax(steps <= 0.0))
-        raise InvalidInput(f"times must be strictly increasing; times[{i + 1}] = {t[i + 1]!r} ≤ times[{i}] = {t[i]!r}")
+        raise InvalidInput(
+            f"times must be strictly increasing; times[{i + 1}] = {float(t[i + 1])!r} ≤ times[{i}] = {float(t[i])!r}"
+        )
     if t[0] < 0.0:
-        raise InvalidInput(f"times[0] must be ≥ 0 s, got {t[0]!r}")
+        raise InvalidInput(f"times[0] must be ≥ 0 s, got {float(t[0])!r}")
     return WaypointSpline(t, points, kind)

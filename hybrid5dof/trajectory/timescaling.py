@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 from .._checks import as_finite_float
 from ..errors import InvalidInput
 
-__all__ = ["PROFILES", "TimeScaling", "named_scaling", "polynomial_scaling", "trapezoidal_scaling"]
+__all__ = ["MIN_DURATION", "PROFILES", "TimeScaling", "named_scaling", "polynomial_scaling", "trapezoidal_scaling"]
 
 Array = NDArray[np.float64]
 
@@ -25,6 +25,9 @@ _POLYNOMIALS = {
     "quintic": (0.0, 0.0, 0.0, 10.0, -15.0, 6.0),
     "septic": (0.0, 0.0, 0.0, 0.0, 35.0, -84.0, 70.0, -20.0),
 }
+
+#: Shortest non-zero duration [s]: below it 1/T² overflows toward inf for tiny moves.
+MIN_DURATION = 1e-9
 
 #: Profile names accepted by ``profile=`` arguments.
 PROFILES = (*_POLYNOMIALS, "trapezoidal")
@@ -62,8 +65,10 @@ class TimeScaling:
 class _Polynomial(TimeScaling):
     def __init__(self, name: str, duration: float) -> None:
         super().__init__(name, duration)
-        if self.duration <= 0.0:
-            raise InvalidInput(f"a {name} time scaling needs duration > 0 s, got {self.duration!r}")
+        if not self.duration >= MIN_DURATION:
+            raise InvalidInput(
+                f"a {name} time scaling needs duration > 0 s (at least {MIN_DURATION:g} s), got {self.duration!r}"
+            )
         self.coefficients = np.polynomial.Polynomial(_POLYNOMIALS[name])
 
     def _inside(self, t: Array) -> tuple[Array, Array, Array]:
@@ -79,6 +84,8 @@ class _Trapezoid(TimeScaling):
     def __init__(self, duration: float, blend: float) -> None:
         super().__init__("trapezoidal", duration)
         self.blend = as_finite_float(blend, "blend")
+        if 0.0 < self.duration < MIN_DURATION:
+            raise InvalidInput(f"duration must be 0 or at least {MIN_DURATION:g} s, got {self.duration!r}")
         if self.duration > 0.0 and not 0.0 < self.blend <= 0.5 * self.duration:
             raise InvalidInput(
                 f"blend time must lie in (0, duration/2] = (0, {0.5 * self.duration:g}] s, got {self.blend!r}"
