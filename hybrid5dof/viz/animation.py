@@ -1,0 +1,208 @@
+"""Animations of joint motions and standalone HTML export.
+
+:func:`export_html` turns a simulation ``History`` (duck-typed: ``t`` (N,), ``q`` (N, nq),
+optional ``tau`` (N, nv), ``screw_forces`` (N, 2), ``tool_poses`` (N, 4, 4),
+``tool_ref`` (N, 3) or ``None``, ``robot_name``) or a plain joint array into one HTML
+file that opens offline in any browser: meshcat's viewer with play/pause/scrub
+controls (a ``meshcat.animation.Animation``), the reference and actual tool paths as
+lines, the tool frame triad, and a panel with the efforts at the current time.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import meshcat
+import meshcat.geometry as mg
+import numpy as np
+from meshcat.animation import Animation
+
+from ..errors import InvalidInput, ViewerError
+from ..robot import Robot
+from .overlay import Channel, overlay_html
+from .scene import RobotScene
+
+__all__ = ["animate", "export_html", "export_scene_html", "frame_indices"]
+
+_REFERENCE_COLOUR = 0x1060D0
+_ACTUAL_COLOUR = 0xD02060
+_MAX_PATH_POINTS = 4000
+
+
+def frame_indices(t: Any, fps: float, max_frames: int) -> tuple[np.ndarray, float]:
+    """Samples of the time grid ``t`` (N,) shown as animation frames, and the clip's frame rate.
+
+    Frames are evenly spaced in time at ``fps`` (at most ``max_frames``; fewer, slower-spaced
+    frames for long runs) and each shows the nearest sample, so nothing is interpolated.
+
+    Returns:
+        (indices into ``t``, frames per second of the clip so that it plays in real time).
+    """
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or len(t) == 0 or not np.all(np.isfinite(t)) or np.any(np.diff(t) < 0):
+        raise InvalidInput(f"times must be a finite, non-decreasing 1-D array, got shape {t.shape}")
+    if not (fps > 0 and np.isfinite(fps)):
+        raise InvalidInput(f"fps must be a positive number, got {fps!r}")
+    if int(max_frames) < 1:
+        raise InvalidInput(f"max_frames must be >= 1, got {max_frames!r}")
+    duration = float(t[-1] - t[0])
+    n = int(min(int(max_frames), int(np.floor(duration * fps + 1e-9)) + 1))
+    if n <= 1 or duration <= 0:
+        return np.array([0]), float(fps)
+    targets = np.linspace(t[0], t[-1], n)
+    right = np.clip(np.searchsorted(t, targets), 1, len(t) - 1)
+    nearest = np.where(targets - t[right - 1] <= t[right] - targets, right - 1, right)
+    return nearest, (n - 1) / duration
+
+
+def animate(scene: RobotScene, qs: Any, fps: float, *, play: bool = True) -> Animation:
+    """Send a meshcat animation of the configurations ``qs`` (n_frames, nq) at ``fps`` to the scene.
+
+    Parts that do not move are placed once instead of being keyed in every frame.
+    """
+    qs = np.atleast_2d(np.asarray(qs, dtype=float))
+    frames = [scene.placements(q) for q in qs]
+    for name, transform in frames[0].items():
+        scene.viewer[name].set_transform(transform)
+    moving = [name for name in frames[0] if any(not np.allclose(f[name], frames[0][name]) for f in frames[1:])]
+    animation = Animation(default_framerate=fps)
+    for k, placements in enumerate(frames):
+        with animation.at_frame(scene.viewer, k) as frame:
+            for name in moving:
+                frame[name].set_transform(placements[name])
+    if moving:
+        scene.viewer.set_animation(animation, play=play, repetitions=1)
+    return animation
+
+
+def _effort_channels(robot: Robot, history: Any, idx: np.ndarray) -> list[Channel]:
+    channels = []
+    tau = getattr(history, "tau", None)
+    if tau is not None:
+        tau = np.asarray(tau, dtype=float)
+        names = robot.joint_names
+        for j in range(min(tau.shape[1], len(names))):
+            shortname = robot.model.joints[j + 1].shortname()
+            unit = "N" if "Prismatic" in shortname or shortname.startswith("JointModelP") else "N·m"
+            channels.append(Channel(f"τ{j + 1}", unit, tau[idx, j]))
+    forces = getattr(history, "screw_forces", None)
+    if forces is not None:
+        forces = np.asarray(forces, dtype=float)
+        channels += [Channel(f"F{i + 1}", "N", forces[idx, i]) for i in range(forces.shape[1])]
+    return channels
+
+
+def _write(text: str, path: str | os.PathLike[str]) -> Path:
+    out = Path(path)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise ViewerError(f"cannot write the HTML export to {out}: {exc}") from exc
+    return out
+
+
+def _static_html(viewer: meshcat.Visualizer, extra: str, title: str) -> str:
+    window = viewer.window
+    if hasattr(window, "tree"):  # an offline SceneRecorder: add the panel and seeking script
+        return str(window.get_scene(extra_html=extra, title=title))
+    return str(viewer.static_html())
+
+
+def export_scene_html(
+    q: Any, path: str | os.PathLike[str], *, robot: Robot | None = None, title: str | None = None
+) -> Path:
+    """Write a standalone HTML page of the robot at the still configuration ``q`` (nq,).
+
+    Args:
+        q: configuration (m, rad).
+        path: output file.
+        robot: any Robot with a visual model; the whole hybrid machine when ``None``.
+        title: page title.
+    """
+    scene = RobotScene(robot)
+    q = scene.robot.check_q(q)
+    scene.display(q)
+    scene.frame_camera(*scene.bounds([q]))
+    scene.hide_webgl_background()
+    name = title or scene.robot.name
+    return _write(_static_html(scene.viewer, overlay_html(name, 0.0, 1.0, []), name), path)
+
+
+def export_html(
+    history_or_q: Any,
+    path: str | os.PathLike[str],
+    *,
+    robot: Robot | None = None,
+    fps: float = 30.0,
+    max_frames: int = 900,
+    title: str | None = None,
+) -> Path:
+    """Write a standalone, offline HTML animation of a History (or of joint samples).
+
+    Args:
+        history_or_q: a History (``t``, ``q`` and the optional fields of the module
+            docstring), a joint array (N, nq) sampled at ``fps``, or one configuration (nq,).
+        path: output ``.html`` file.
+        robot: the robot the motion belongs to; the whole hybrid machine when ``None``.
+        fps: animation frame rate [1/s].
+        max_frames: cap on the number of frames (long runs get fewer frames, real time kept).
+        title: panel heading; the History's ``robot_name`` (or the robot's name) by default.
+
+    Returns:
+        The written path. Open it with ``#t=<seconds>`` to show a given time, stopped.
+
+    Raises:
+        InvalidInput: shapes do not match the robot, non-finite values, bad fps/max_frames.
+        ViewerError: the file cannot be written.
+    """
+    if not hasattr(history_or_q, "q"):
+        q = np.asarray(history_or_q, dtype=float)
+        if q.ndim == 1:
+            return export_scene_html(q, path, robot=robot, title=title)
+        history_or_q = _Samples(np.arange(len(q)) / fps, q)
+    history = history_or_q
+    scene = RobotScene(robot)
+    t = np.asarray(history.t, dtype=float)
+    qs = np.asarray(history.q, dtype=float)
+    if qs.ndim != 2 or qs.shape != (len(t), scene.robot.nq) or not np.all(np.isfinite(qs)):
+        raise InvalidInput(f"history.q must be a finite ({len(t)}, {scene.robot.nq}) array, got shape {qs.shape}")
+    idx, clip_fps = frame_indices(t, fps, max_frames)
+    step = max(1, len(t) // _MAX_PATH_POINTS)
+    poses = getattr(history, "tool_poses", None)
+    actual = (
+        np.asarray(poses, dtype=float)[::step, :3, 3]
+        if poses is not None
+        else np.array([scene.tool_pose(q)[:3, 3] for q in qs[::step]])
+    )
+    lower, upper = scene.bounds(qs[idx[:: max(1, len(idx) // 12)]])
+    if len(actual) >= 2:
+        scene.add_path("actual", actual, _ACTUAL_COLOUR)
+    reference = getattr(history, "tool_ref", None)
+    if reference is not None:
+        reference = np.asarray(reference, dtype=float)
+        scene.add_path("reference", reference[::step], _REFERENCE_COLOUR)
+        lower, upper = np.minimum(lower, reference.min(axis=0)), np.maximum(upper, reference.max(axis=0))
+        scene.viewer["reference_point"].set_object(mg.Sphere(0.012), mg.MeshLambertMaterial(color=_REFERENCE_COLOUR))
+    animation = animate(scene, qs[idx], clip_fps)
+    if reference is not None:
+        for k, i in enumerate(idx):
+            marker = np.eye(4)
+            marker[:3, 3] = reference[i]
+            with animation.at_frame(scene.viewer, k) as frame:
+                frame["reference_point"].set_transform(marker)
+        scene.viewer.set_animation(animation, play=True, repetitions=1)
+    scene.frame_camera(lower, upper)
+    scene.hide_webgl_background()
+    name = title or str(getattr(history, "robot_name", None) or scene.robot.name)
+    extra = overlay_html(name, float(t[0]), clip_fps, _effort_channels(scene.robot, history, idx))
+    return _write(_static_html(scene.viewer, extra, name), path)
+
+
+class _Samples:
+    """A minimal History: joint samples ``q`` (N, nq) at times ``t`` (N,)."""
+
+    def __init__(self, t: np.ndarray, q: np.ndarray) -> None:
+        self.t, self.q = t, q
