@@ -57,7 +57,7 @@ def as_gain(value: Any, size: int, name: str, *, allow_zero: bool = False) -> Ar
         bad = not np.isfinite(entry) or entry < 0.0 or (entry == 0.0 and not allow_zero)
         if bad:
             bound = "≥ 0" if allow_zero else "> 0"
-            raise InvalidInput(f"{name}[{i}] = {entry!r} is invalid: gains must be finite and {bound}")
+            raise InvalidInput(f"{name}[{i}] = {float(entry)!r} is invalid: gains must be finite and {bound}")
     return array
 
 
