@@ -228,3 +228,53 @@ def test_reach_boundary_gives_one_solution() -> None:
     solutions = kinematics.inverse(T, within_limits=False)
     assert len(solutions) == 1
     np.testing.assert_allclose(kinematics.forward(solutions[0]), T, atol=1e-9)
+
+
+# -- errata: the report's eqs. (2)–(6) as printed (tests/report_ik.py) ----------------------
+def fk_error(q: np.ndarray, T: np.ndarray) -> float:
+    return float(np.max(np.abs(kinematics.forward(q) - T))) if np.all(np.isfinite(q)) else math.inf
+
+
+def test_report_equations_give_spurious_poses_and_the_corrected_ik_does_not(robot) -> None:
+    from report_ik import report_candidates
+
+    for T in kinematics.forward(random_in_limit_q(300)):
+        candidates = report_candidates(T, L0, L1)
+        assert len(candidates) == 8  # 2 (φ2) × 2 (φ5, eq. 3) × 2 (φ4, eq. 6)
+        errors = np.array([fk_error(c, T) for c in candidates])
+        # the printed set holds the two true solutions (so the transcription is faithful) ...
+        assert np.sum(errors < 1e-9) == 2
+        # ... and six spurious ones whose FK is another pose
+        assert np.sum(errors > 1e-3) == 6
+        corrected = kinematics.inverse(T, within_limits=False)
+        assert len(corrected) == 2
+        for solution in corrected:
+            np.testing.assert_allclose(robot.fk(solution).homogeneous, T, atol=1e-9)
+
+
+def test_report_eq3_second_phi5_branch_flips_cos_phi5() -> None:
+    from report_ik import report_phi5
+
+    q = np.array([0.5, 0.2, 0.5, 0.3, 0.7])
+    T = kinematics.forward(q)
+    true_branch, spurious = report_phi5(T[2, 0])
+    assert true_branch == pytest.approx(0.7)
+    assert math.cos(spurious) == pytest.approx(-math.cos(0.7))  # R32 + R33 = −c5 then has the wrong sign
+    # |φ5| > 90° (φ5 is unlimited): now only the second branch is right, eq. 3's first is wrong
+    q[4] = 2.5
+    first, second = report_phi5(kinematics.forward(q)[2, 0])
+    assert second == pytest.approx(2.5) and first != pytest.approx(2.5)
+    assert kinematics.inverse(kinematics.forward(q))[0][4] == pytest.approx(2.5)
+
+
+def test_report_returns_angles_for_unreachable_orientations() -> None:
+    """The report never checks R32 − R33 = 1: for the identity it still outputs joint angles."""
+    from report_ik import report_candidates
+
+    T = np.eye(4)
+    T[:3, 3] = [0.1, -1.0, -1.5]
+    candidates = [c for c in report_candidates(T, L0, L1) if np.all(np.isfinite(c))]
+    assert candidates  # numbers come out ...
+    assert min(fk_error(c, T) for c in candidates) > 0.1  # ... but none of them reaches T
+    with pytest.raises(UnreachablePose, match="outside the reachable family"):
+        kinematics.inverse(T)

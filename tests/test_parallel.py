@@ -189,3 +189,28 @@ def test_bad_inputs_are_refused() -> None:
         parallel.joint_efforts(0.0, 1.0)
     with pytest.raises(InvalidInput, match=r"phi_dot must be finite"):
         parallel.actuator_velocities(0.0, [0.0, float("nan")])
+
+
+# -- errata: the report's eq. (7) and its ± solution (tests/report_ik.py) -------------------
+def test_report_eq7_loses_the_sign_of_phi2() -> None:
+    from report_ik import report_actuators, report_from_actuators
+
+    phi1, phi2 = 0.8, math.radians(-30.0)
+    X1, X2 = rod_meets_screws(phi1, phi2)
+    # the report's "tan φ2 > 0" condition rejects this valid configuration outright
+    assert report_actuators(phi1, phi2, L3) == []
+    # |X2 − X1| = L3 tan φ2 returns +30° for a turntable at −30°
+    assert report_from_actuators(X1, X2, L3)[1] == pytest.approx(-phi2)
+    assert parallel.from_actuators(X1, X2) == pytest.approx((phi1, phi2), abs=1e-12)
+
+
+def test_report_sign_choice_swaps_the_screws() -> None:
+    from report_ik import report_actuators
+
+    phi1, phi2 = 0.8, math.radians(25.0)
+    upper, lower = report_actuators(phi1, phi2, L3)
+    truth = rod_meets_screws(phi1, phi2)
+    # one of the two printed sign choices puts each nut where the other one is
+    assert upper == pytest.approx(truth[::-1]) and upper != pytest.approx(truth)
+    assert lower == pytest.approx(truth)
+    assert parallel.to_actuators(phi1, phi2) == pytest.approx(truth, abs=1e-12)
