@@ -28,8 +28,8 @@ INTEGRATORS = ("rk4", "semi-implicit-euler")
 class SerialPlant:
     """Forward dynamics (ABA) of a serial Pinocchio model, with joint friction and a disturbance.
 
-    ``q̈ = ABA(q, v, τ + τ_ext(t, q, v) − Fv v − Fc sign(v))``; friction from ``robot.params``
-    (zeros for robots without parameters).
+    ``q̈ = ABA(q, v, τ + τ_ext(t, q, v) − τ_f(v))`` with the plant's joint friction ``τ_f``
+    (``robot.friction``, viscous + smooth Coulomb; none for robots without it).
     """
 
     def __init__(self, robot: Any, disturbance: Disturbance | None) -> None:
@@ -40,11 +40,8 @@ class SerialPlant:
         self.names = [f"{name} position" for name in robot.joint_names] + [
             f"{name} velocity" for name in robot.joint_names
         ]
-        params = getattr(robot, "params", None)
-        viscous = np.zeros(self.n) if params is None else np.asarray(params.viscous_friction, float)
-        coulomb = np.zeros(self.n) if params is None else np.asarray(params.coulomb_friction, float)
-        self.viscous = viscous if np.any(viscous) else None
-        self.coulomb = coulomb if np.any(coulomb) else None
+        friction = getattr(robot, "friction", None)  # hybrid5dof.dynamics.JointFriction
+        self.friction = None if friction is None or friction.is_zero else friction
         self.disturbance = disturbance
         self.effort = np.zeros(self.n)
 
@@ -65,10 +62,8 @@ class SerialPlant:
             if external.shape != (self.n,):
                 raise InvalidInput(f"disturbance(t, q, v) must return shape ({self.n},), got {external.shape}")
             effort += external
-        if self.viscous is not None:
-            effort -= self.viscous * v
-        if self.coulomb is not None:
-            effort -= self.coulomb * np.sign(v)
+        if self.friction is not None:
+            effort -= self.friction.torque(v)
         return effort
 
     def rate(self, t: float, y: Array, tau: Array, out: Array) -> Array:
@@ -107,7 +102,7 @@ class ClosedLoopPlant(SerialPlant):
 
     def initial_state(self, q0: Array, v0: Array) -> Array:
         """Tree state ``[q_tree, v_tree]`` consistent with the loop closures."""
-        q_tree, v_tree, _ = self.loop.tree_state(q0, v0, np.zeros(self.n))
+        q_tree, v_tree, _ = self.loop.tree_state(q0, v0, np.zeros(self.n), check_limits=False)
         return np.concatenate([q_tree, v_tree])
 
     def measure(self, y: Array) -> tuple[Array, Array]:
@@ -125,7 +120,7 @@ class ClosedLoopPlant(SerialPlant):
         self.efforts[0], self.efforts[1] = float(f1), float(f2)
         self.efforts[2:] = effort[2:]
         out[:nt] = v_tree
-        out[nt:] = self.loop.forward_dynamics(q_tree, v_tree, self.efforts)
+        out[nt:] = self.loop.forward_dynamics(q_tree, v_tree, self.efforts, check_limits=False)
         # the serial coordinates are tree coordinates, so the velocity map sends a_tree to q̈
         return np.asarray(self.loop.to_serial(q_tree, out[nt:])[1], dtype=float)
 

@@ -54,14 +54,21 @@ def mass_perturbed(params: Params, error: float) -> Params:
 
 
 def _check_feasible(robot: Any, trajectory: Any, dt: float, q_ref: Array, t: Array) -> None:
-    """Raise :class:`InfeasibleTrajectory` if the reference leaves the robot's joint limits."""
+    """Raise :class:`InfeasibleTrajectory` if the reference leaves the robot's joint limits.
+
+    Uses :func:`hybrid5dof.feasibility.check` for the hybrid robot when it is available; else
+    checks the whole trajectory (every ``dt`` over ``[0, duration]``) and the simulated window.
+    """
     try:
         from .feasibility import check
     except ImportError:
         check = None
     if check is not None and getattr(robot, "params", None) is not None:
         check(robot, trajectory, dt=dt).raise_if_infeasible()
-        return
+    if hasattr(trajectory, "times"):
+        whole = np.asarray(trajectory.times(dt), dtype=float)
+        t = np.concatenate([whole, t])
+        q_ref = np.vstack([np.asarray(trajectory.joint(whole).q, dtype=float), q_ref])
     lower, upper = robot.q_lower, robot.q_upper
     for j, name in enumerate(robot.joint_names):
         over = np.maximum(q_ref[:, j] - upper[j], lower[j] - q_ref[:, j])

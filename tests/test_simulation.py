@@ -1,0 +1,238 @@
+"""simulate(): tracking with the exact model, error dynamics, robustness, integrator orders, rejections."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import hybrid5dof
+from hybrid5dof import control, trajectory
+from hybrid5dof.errors import InfeasibleTrajectory, InvalidInput, SimulationDiverged
+from hybrid5dof.simulation import mass_perturbed, simulate
+
+Q_START = np.array([0.3, 0.2, 0.5, 0.1, -0.2])
+Q_END = np.array([0.6, -0.3, 0.8, 0.7, 0.4])
+
+
+class PlainPD:
+    """Test-side controller: joint PD around the reference plus the model's gravity (nonlinear loop)."""
+
+    n_states = 0
+    name = "test PD"
+
+    def __init__(self, robot: hybrid5dof.Robot, kp: np.ndarray, kd: np.ndarray) -> None:
+        self.robot, self.kp, self.kd = robot, kp, kd
+
+    def reset(self) -> None:
+        pass
+
+    def initial_state(self, q, v, reference):
+        return np.zeros(0)
+
+    def output(self, t, q, v, reference, x):
+        tau = self.kp * (reference.q - q) + self.kd * (reference.qd - v) + self.robot.gravity(q)
+        return tau, np.zeros(0)
+
+    def describe(self):
+        return {"name": self.name}
+
+
+class IntegralPD(PlainPD):
+    """PD + integral action: one controller state per joint (x_dot = e)."""
+
+    name = "test PID"
+
+    def __init__(self, robot, kp, kd, ki):
+        super().__init__(robot, kp, kd)
+        self.ki = ki
+        self.n_states = robot.nv
+
+    def initial_state(self, q, v, reference):
+        return np.zeros(self.n_states)
+
+    def output(self, t, q, v, reference, x):
+        tau, _ = super().output(t, q, v, reference, x)
+        return tau + self.ki * x, reference.q - q
+
+
+def inertia_scaled_pd(robot, wn: float = 6.0) -> PlainPD:
+    inertia = np.diag(robot.mass_matrix(Q_START))
+    return PlainPD(robot, wn**2 * inertia, 1.2 * wn * inertia)
+
+
+# -- exact model: computed torque ------------------------------------------------------------
+def test_computed_torque_tracks_the_full_saddle_exactly(robot):
+    history = simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), 1e-3)
+    assert history.t[-1] == pytest.approx(12.0)
+    assert np.max(np.abs(history.error)) < 1e-6
+    summary = history.summary()
+    assert summary["max_tool_error_m"] < 1e-6
+    assert summary["steps"] == 12000
+
+
+def test_initial_offset_decays_as_critically_damped_double_pole(robot):
+    offset = 0.01  # m on the ram φ3
+    q0 = trajectory.saddle().joint(0.0).q + np.array([0.0, 0.0, offset, 0.0, 0.0])
+    history = simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), 1e-3, duration=2.0, q0=q0)
+    t = history.t
+    expected = -offset * (1.0 + 5.0 * t) * np.exp(-5.0 * t)  # e = q_ref − q, from ë + 10ė + 25e = 0
+    np.testing.assert_allclose(history.error[:, 2], expected, atol=1e-8)
+    # the other joints never leave the reference: the error dynamics are decoupled
+    assert np.max(np.abs(history.error[:, [0, 1, 3, 4]])) < 1e-7
+
+
+def test_constant_disturbance_leaves_the_predicted_offset(robot):
+    """ë + Kd ė + Kp e = −M⁻¹ d, so at rest e = −M⁻¹ d / Kp."""
+    q = Q_START
+    hold = trajectory.quintic(q, q, 1.0)
+    push = np.array([0.0, 0.0, 50.0, 0.0, 0.0])
+    history = simulate(robot, hold, control.ComputedTorque(robot), 1e-3, duration=4.0,
+                       disturbance=lambda t, q, v: push)
+    expected = -np.linalg.solve(robot.mass_matrix(history.q[-1]), push) / 25.0
+    np.testing.assert_allclose(history.error[-1], expected, rtol=2e-3, atol=1e-7)
+
+
+def test_mass_error_is_bounded_and_sliding_mode_does_better(robot):
+    plant = hybrid5dof.load(mass_perturbed(robot.params, 0.2))
+    saddle = trajectory.saddle()
+    ct = simulate(robot, saddle, control.ComputedTorque(robot), 1e-3, duration=2.0, plant=plant)
+    smc = simulate(robot, saddle, control.SlidingMode(robot), 1e-3, duration=2.0, plant=plant)
+    ct_error, smc_error = ct.summary()["max_error_overall"], smc.summary()["max_error_overall"]
+    assert 1e-3 < ct_error < 1.0  # a real, bounded error (≈0.5 rad on φ4, φ5; ≈9 cm at the tool)
+    assert "perturbed" in ct.metadata["plant"]
+    assert smc_error < 0.5 * ct_error
+    assert smc.summary()["rms_tool_error_m"] < 0.5 * ct.summary()["rms_tool_error_m"]
+
+
+def test_mass_perturbed_scales_the_moving_mass(params):
+    heavier = mass_perturbed(params, 0.2)
+    assert heavier.total_moving_mass == pytest.approx(1.2 * params.total_moving_mass)
+    assert heavier.nut_block_mass == pytest.approx(1.2 * params.nut_block_mass)
+    with pytest.raises(InvalidInput, match=r"mass error must be > -1"):
+        mass_perturbed(params, -1.0)
+
+
+# -- integrators ---------------------------------------------------------------------------
+def _final_state(robot, method: str, dt: float) -> np.ndarray:
+    move = trajectory.quintic(Q_START, Q_END, 1.0)
+    q0 = Q_START + np.array([0.02, -0.05, 0.03, 0.1, -0.1])
+    history = simulate(robot, move, inertia_scaled_pd(robot), dt, integrator=method, q0=q0)
+    return np.concatenate([history.q[-1], history.qd[-1]])
+
+
+def test_rk4_converges_at_fourth_order(robot):
+    reference = _final_state(robot, "rk4", 1.0 / 1600)
+    errors = [np.max(np.abs(_final_state(robot, "rk4", dt) - reference)) for dt in (1.0 / 50, 1.0 / 100)]
+    assert errors[0] > 1e-9  # far above rounding, so the ratio means something
+    assert 12.0 < errors[0] / errors[1] < 20.0
+
+
+def test_semi_implicit_euler_converges_at_first_order(robot):
+    reference = _final_state(robot, "rk4", 1.0 / 1600)
+    errors = [np.max(np.abs(_final_state(robot, "semi-implicit-euler", dt) - reference)) for dt in (1 / 200, 1 / 400)]
+    assert 1.7 < errors[0] / errors[1] < 2.3
+
+
+def test_controller_states_are_integrated(robot):
+    """An integral state under a constant disturbance removes the offset, and x = ∫e dt."""
+    hold = trajectory.quintic(Q_START, Q_START, 1.0)
+    pd = inertia_scaled_pd(robot, wn=8.0)
+    pid = IntegralPD(robot, pd.kp, pd.kd, 3.0 * pd.kp)
+    push = np.array([30.0, 5.0, 40.0, 1.0, 1.0])
+    history = simulate(robot, hold, pid, 1e-3, duration=6.0, disturbance=lambda t, q, v: push)
+    assert np.max(np.abs(history.error[-1])) < 1e-4
+    assert np.max(np.abs(history.error[history.t.size // 6])) > 1e-3  # it was displaced first
+
+
+def test_sampled_control_holds_the_command(robot):
+    saddle = trajectory.saddle()
+    held = simulate(robot, saddle, control.ComputedTorque(robot), 1e-3, duration=0.4, control_period=4e-3)
+    blocks = held.tau[:-1].reshape(-1, 4, robot.nv)
+    np.testing.assert_array_equal(blocks, np.repeat(blocks[:, :1], 4, axis=1))
+    assert not np.allclose(blocks[0, 0], blocks[1, 0])
+    continuous = simulate(robot, saddle, control.ComputedTorque(robot), 1e-3, duration=0.4)
+    assert held.summary()["max_error_overall"] > 100 * continuous.summary()["max_error_overall"]
+    assert held.summary()["max_error_overall"] < 0.05
+    assert held.metadata["control_period"] == pytest.approx(4e-3)
+
+
+def test_closed_loop_plant_matches_the_serial_one_with_light_nuts(params):
+    light = hybrid5dof.load(params.replace(nut_block_mass=1e-6))
+    saddle = trajectory.saddle(light.params)
+    ct = control.ComputedTorque(light)
+    closed = simulate(light, saddle, ct, 1e-3, duration=0.3, closed_loop=True)
+    assert closed.metadata["closed_loop"] is True
+    assert np.max(np.abs(closed.error)) < 1e-5
+
+
+# -- rejections ----------------------------------------------------------------------------
+def test_infeasible_lissajous_is_refused_naming_joint_2(robot):
+    with pytest.raises(InfeasibleTrajectory, match=r"(?s)(phi2|joint 2).*(0\.925|53)"):
+        simulate(robot, trajectory.lissajous(), control.ComputedTorque(robot), 1e-3, duration=0.2)
+
+
+def test_allow_limit_violations_runs_the_lissajous(robot):
+    history = simulate(robot, trajectory.lissajous(), control.ComputedTorque(robot), 1e-3, duration=0.5,
+                       allow_limit_violations=True)
+    assert np.max(np.abs(history.q_ref[:, 1])) > robot.q_upper[1]
+    assert np.max(np.abs(history.error)) < 1e-6
+
+
+def test_divergence_raises_naming_time_and_joint(robot):
+    move = trajectory.quintic(Q_START, Q_END, 1.0)
+    absurd = control.ComputedTorque(robot, kp=1e7, kd=1e4)
+    with pytest.raises(SimulationDiverged, match=r"t = [0-9.e+-]+ s: phi\d (position|velocity)"):
+        simulate(robot, move, absurd, 0.01, integrator="semi-implicit-euler", q0=Q_START + 0.01)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"dt": 0.0}, r"dt must be > 0"),
+        ({"dt": math.nan}, r"dt must be finite"),
+        ({"integrator": "euler"}, r"integrator must be one of \['rk4', 'semi-implicit-euler'\], got 'euler'"),
+        ({"duration": 0.0105}, r"duration = 0.0105 s must be a positive multiple of dt"),
+        ({"control_period": 2.5e-3}, r"control_period = 0.0025 s must be a positive multiple of dt"),
+        ({"q0": [0.0, 0.0]}, r"q0 must have shape \(5,\)"),
+        ({"v0": [0.0, 0.0, math.inf, 0.0, 0.0]}, r"v0 must be finite"),
+        ({"disturbance": 3.0}, r"disturbance must be callable"),
+        ({"disturbance": lambda t, q, v: np.zeros(3)}, r"disturbance\(t, q, v\) must return shape \(5,\)"),
+        ({"divergence_threshold": -1.0}, r"divergence_threshold must be > 0"),
+    ],
+)
+def test_bad_arguments_are_rejected(robot, kwargs, message):
+    options = {"dt": 1e-3, "duration": 0.02, **kwargs}
+    dt = options.pop("dt")
+    with pytest.raises(InvalidInput, match=message):
+        simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), dt, **options)
+
+
+def test_plant_with_other_joints_is_rejected(robot):
+    ur5 = pytest.importorskip("hybrid5dof.example_robots")
+    other = ur5.load_example("ur5") if hasattr(ur5, "load_example") else None
+    if other is None:
+        pytest.skip("no example robot loader")
+    with pytest.raises(InvalidInput, match=r"plant joints .* differ from the robot's"):
+        simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), 1e-3, duration=0.02, plant=other)
+
+
+# -- recorded quantities against independent formulas ---------------------------------------
+def test_screw_records_and_tool_poses(robot, params):
+    history = simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), 1e-3, duration=0.3)
+    phi1, phi2 = history.q[:, 0], history.q[:, 1]
+    half = 0.5 * params.L3 * np.tan(phi2)
+    np.testing.assert_allclose(history.X, np.column_stack([phi1 - half, phi1 + half]), atol=1e-12)
+    tau1, tau2 = history.tau[:, 0], history.tau[:, 1]
+    f1 = 0.5 * tau1 - tau2 * np.cos(phi2) ** 2 / params.L3
+    f2 = 0.5 * tau1 + tau2 * np.cos(phi2) ** 2 / params.L3
+    np.testing.assert_allclose(history.F, np.column_stack([f1, f2]), rtol=1e-10, atol=1e-8)
+    for k in (0, 150, 300):
+        np.testing.assert_allclose(history.tool_pose[k], robot.fk(history.q[k]).homogeneous, atol=1e-12)
+    np.testing.assert_allclose(history.tool_ref, trajectory.saddle().task(history.t).p, atol=0)
+    # recorded accelerations are the plant's: a central difference of the velocity (O(h²) error),
+    # and, the tracking being exact, the trajectory's analytic acceleration
+    fd = (history.qd[2:] - history.qd[:-2]) / (2e-3)
+    np.testing.assert_allclose(history.qdd[1:-1], fd, rtol=1e-3, atol=5e-3)
+    np.testing.assert_allclose(history.qdd, history.qdd_ref, atol=1e-5)
