@@ -20,7 +20,7 @@ from . import description
 from ._checks import as_vector
 from .dynamics import JointFriction, check_mass_matrix, check_model_inertias, fast_pair, fast_triple, fast_vector
 from .errors import InvalidInput, ModelError
-from .params import JOINT_NAMES, REFERENCE, Params
+from .params import JOINT_NAMES, REFERENCE, Params, check_inertia
 
 __all__ = ["PARALLEL_JOINTS", "REFERENCE_FRAMES", "Robot", "load"]
 
@@ -182,20 +182,6 @@ class Robot:
         )
 
     # -- dynamics (the core set; batched forms live in hybrid5dof.dynamics) --------------
-    def mass_matrix(self, q: Any) -> Array:
-        """Joint-space inertia matrix M(q) (CRBA, both triangles, rotor inertia included), shape (nv, nv)."""
-        # The Python binding of crba copies the upper triangle into the lower one.
-        return pin.crba(self.model, self.data, fast_vector(q, self._q_shape, "q"))
-
-    def coriolis_matrix(self, q: Any, v: Any) -> Array:
-        """Coriolis/centrifugal matrix C(q, v) with Ṁ − 2C skew-symmetric, shape (nv, nv)."""
-        q, v = fast_pair(q, v, self._q_shape, self._v_shape)
-        return pin.computeCoriolisMatrix(self.model, self.data, q, v)
-
-    def gravity(self, q: Any) -> Array:
-        """Generalised gravity g(q) = ∂V/∂q, shape (nv,) (joint efforts that hold the robot still)."""
-        return pin.computeGeneralizedGravity(self.model, self.data, fast_vector(q, self._q_shape, "q"))
-
     # Inputs go through dynamics.fast_vector: a float64 ndarray of the right shape costs one
     # finiteness test; anything else is converted and checked by _checks.as_vector.
     # Rotor inertia is Pinocchio's model.armature, so crba/rnea/aba/kinetic energy include it.
@@ -246,6 +232,20 @@ class Robot:
         q, v, a = fast_triple(q, v, a, self._q_shape, self._v_shape, "a")
         tau = pin.rnea(self.model, self.data, q, v, a)
         if not self.friction.is_zero:
+    def mass_matrix(self, q: Any) -> Array:
+        """Joint-space inertia matrix M(q) (CRBA, both triangles, rotor inertia included), shape (nv, nv)."""
+        # The Python binding of crba copies the upper triangle into the lower one.
+        return pin.crba(self.model, self.data, fast_vector(q, self._q_shape, "q"))
+
+    def coriolis_matrix(self, q: Any, v: Any) -> Array:
+        """Coriolis/centrifugal matrix C(q, v) with Ṁ − 2C skew-symmetric, shape (nv, nv)."""
+        q, v = fast_pair(q, v, self._q_shape, self._v_shape)
+        return pin.computeCoriolisMatrix(self.model, self.data, q, v)
+
+    def gravity(self, q: Any) -> Array:
+        """Generalised gravity g(q) = ∂V/∂q, shape (nv,) (joint efforts that hold the robot still)."""
+        return pin.computeGeneralizedGravity(self.model, self.data, fast_vector(q, self._q_shape, "q"))
+
             tau += self.friction.torque(v)
         return tau
 
@@ -325,4 +325,6 @@ def load(params: Params | None = None) -> Robot:
     check_model_inertias(model)
     robot = Robot(model, "tool", visual_model=visual, collision_model=collision, params=p, name="hybrid5dof")
     check_mass_matrix(robot)
+    for link_index in range(1, 6):  # again here: a frozen dataclass can still be mutated behind its back
+        check_inertia(f"link {link_index}", *p.link(link_index))
     return robot
