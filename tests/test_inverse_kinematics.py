@@ -278,3 +278,13 @@ def test_report_returns_angles_for_unreachable_orientations() -> None:
     assert min(fk_error(c, T) for c in candidates) > 0.1  # ... but none of them reaches T
     with pytest.raises(UnreachablePose, match="outside the reachable family"):
         kinematics.inverse(T)
+
+
+def test_poses_on_a_joint_limit_survive_round_off() -> None:
+    """FK at φ3 = 1.2 gives pz = −2.285 and −L0 − pz = 1.2 + 2e-16: still on the limit."""
+    q = np.array([-0.2, 0.0, 1.2, 0.0, 0.0])
+    (solution,) = kinematics.inverse(kinematics.forward(q))
+    assert solution[2] <= REFERENCE.q_upper[2] and solution[0] >= REFERENCE.q_lower[0]
+    np.testing.assert_allclose(solution, q, atol=1e-12)
+    q_ik, ok = kinematics.inverse_position(kinematics.forward(q)[:3, 3], strict=True)
+    assert ok and q_ik[2] <= REFERENCE.q_upper[2]

@@ -22,13 +22,15 @@ from ..params import JOINT_NAMES, REFERENCE, Params
 from .forward import forward
 from .orientation import nearest_reachable_rotation, orientation_angles
 
-__all__ = ["ApproximateIK", "check_rigid_transform", "inverse"]
+__all__ = ["LIMIT_SLACK", "ApproximateIK", "check_rigid_transform", "inverse"]
 
 Array = NDArray[np.float64]
 
 _TWO_PI = 2.0 * math.pi
 _REACH_SLACK = 1e-12
 _PERIODIC = (3, 4)  # φ4, φ5: continuous joints, defined modulo 2π
+#: Joint values this close to a limit [m or rad] count as on it (round-off of FK/IK).
+LIMIT_SLACK = 1e-12
 
 
 @dataclass(frozen=True)
@@ -88,7 +90,10 @@ def _place(angle: float, reference: float, lower: float, upper: float) -> float:
 
 
 def _limit_violations(q: Array, p: Params) -> list[str]:
+    """Describe each joint outside its range; values within rounding of a limit are put on it."""
     lower, upper = p.lower, p.upper
+    near = (q >= lower - LIMIT_SLACK) & (q <= upper + LIMIT_SLACK)
+    q[near] = np.clip(q[near], lower[near], upper[near])
     messages = []
     for joint in range(5):
         value = q[joint]

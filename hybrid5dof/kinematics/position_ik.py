@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from .._checks import as_batch
 from ..errors import InvalidInput, UnreachablePose
 from ..params import JOINT_NAMES, REFERENCE, Params
+from .inverse import LIMIT_SLACK
 
 __all__ = ["inverse_position"]
 
@@ -87,8 +88,10 @@ def inverse_position(
     reachable = solvable.copy()
     if within_limits:
         with np.errstate(invalid="ignore"):
-            inside = np.all((q >= p.lower) & (q <= p.upper), axis=1)
-        reachable &= inside
+            # values within round-off of a limit are put on it (e.g. φ3 = 1.2 + 2e-16 from FK)
+            near = (q >= p.lower - LIMIT_SLACK) & (q <= p.upper + LIMIT_SLACK)
+            q = np.where(near, np.clip(q, p.lower, p.upper), q)
+            reachable &= np.all(near, axis=1)
     if strict and not np.all(reachable):
         _raise_first_failure(pts, q, solvable, p)
     if batched:
