@@ -239,8 +239,11 @@ class ClosedLoopRobot:
             q: ``[φ1..φ5]`` (5,) [m, rad, m, rad, rad]; v, a: its first and second derivatives.
             check_limits: refuse ``q`` outside the joint limits or screw strokes.
         """
-        tau_tree = self.tree_inverse_dynamics(q, v, a, check_limits=check_limits)
-        return self.velocity_map(q, check_limits=False).T @ tau_tree
+        q, v, a = as_vector(q, 5, "q"), as_vector(v, 5, "v"), as_vector(a, 5, "a")
+        if check_limits:
+            lk.check_serial_limits(q[None, :], self.params)
+        q_tree, v_tree, a_tree, S = lk.state_and_velocity_map(q, v, a, self.params)
+        return S.T @ self._loop.inverse_dynamics_tree(q_tree, v_tree, a_tree)
 
     def constraint_forces(self, q: Any, v: Any, a: Any, *, check_limits: bool = True) -> ConstraintForces:
         """Closure wrenches of the inverse-dynamics solution (least squares of ``Jcᵀ λ = τ_tree − B·efforts``).

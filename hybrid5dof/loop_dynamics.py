@@ -105,9 +105,10 @@ class LoopModel:
         m, d = self.fd_model, self.fd_data
         cms, cds = self.constraint_models, self.constraint_datas
         a = np.array(pin.constraintDynamics(m, d, q, v, tau_tree, cms, cds, self.prox))
+        corrected = tau_tree.copy()
         for _ in range(self.refinements):
-            corrected = tau_tree.copy()
-            corrected[list(_SLIDES)] += SLIDE_REGULARISATION * a[list(_SLIDES)]
+            corrected[_SLIDES[0]] = tau_tree[_SLIDES[0]] + SLIDE_REGULARISATION * a[_SLIDES[0]]
+            corrected[_SLIDES[1]] = tau_tree[_SLIDES[1]] + SLIDE_REGULARISATION * a[_SLIDES[1]]
             a = np.array(pin.constraintDynamics(m, d, q, v, corrected, cms, cds, self.prox))
         return a, np.array(d.lambda_c)
 

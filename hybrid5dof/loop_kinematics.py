@@ -48,6 +48,7 @@ __all__ = [
     "serial_to_actuators",
     "serial_velocity_bias",
     "serial_velocity_map",
+    "state_and_velocity_map",
     "tree_configuration",
     "tree_state",
 ]
@@ -75,7 +76,23 @@ def check_serial_limits(q: Array, params: Params) -> None:
 
     φ4, φ5 are unlimited; the screw strokes are checked on X1, X2 computed from φ1, φ2.
     """
-    lower, upper = params.lower, params.upper
+    lower, upper = _limits(params)
+    x_min, x_max = params.screw_stroke
+    if q.shape[0] == 1:  # one state (the dynamics hot path): plain floats are ~10× faster here
+        row = q[0].tolist()
+        offset_1 = 0.5 * params.L3 * math.tan(row[1])
+        if (
+            all(lo <= x <= hi for lo, x, hi in zip(lower.tolist(), row, upper.tolist(), strict=True))
+            and x_min <= row[0] - offset_1 and row[0] + offset_1 <= x_max
+        ):
+            return
+    else:
+        offset = 0.5 * params.L3 * np.tan(q[:, 1])
+        if (
+            np.all(q >= lower) and np.all(q <= upper)
+            and np.all(q[:, 0] - offset >= x_min) and np.all(q[:, 0] + offset <= x_max)
+        ):
+            return  # the common case, without building any message
     for j in range(5):
         column = q[:, j]
         bad = np.flatnonzero((column < lower[j]) | (column > upper[j]))
@@ -87,6 +104,22 @@ def check_serial_limits(q: Array, params: Params) -> None:
             )
     x1, x2 = serial_to_actuators(q[:, 0], q[:, 1], params)
     _check_stroke(np.stack([x1, x2], axis=1), params)
+
+
+_LIMIT_CACHE: dict[int, tuple[Params, Array, Array]] = {}
+
+
+def _limits(params: Params) -> tuple[Array, Array]:
+    """(lower, upper) limit arrays of ``params``, cached: Params is frozen, and the cache holds a
+    reference to it, so its id cannot be reused by another object while the entry lives."""
+    cached = _LIMIT_CACHE.get(id(params))
+    if cached is None or cached[0] is not params:
+        if len(_LIMIT_CACHE) > 64:
+            _LIMIT_CACHE.clear()
+        lower, upper = params.lower, params.upper
+        lower.flags.writeable = upper.flags.writeable = False
+        cached = _LIMIT_CACHE[id(params)] = (params, lower, upper)
+    return cached[1], cached[2]
 
 
 def _check_stroke(x: Array, params: Params) -> None:
@@ -152,15 +185,22 @@ def tree_configuration(q_serial: Any, params: Params | None = None, *, check_lim
 def serial_velocity_map(q: Array, params: Params) -> Array:
     """``G(q)`` (11×5) with ``v_tree = G q̇`` for serial rates q̇ (units of each row/column)."""
     half = 0.5 * params.L3
-    c, t = math.cos(q[1]), math.tan(q[1])
-    G = np.zeros((11, 5))
-    G[6:, :] = np.eye(5)
-    for leg, sign in (("1", -1.0), ("2", 1.0)):
-        G[_IDX["X" + leg], 0] = 1.0
-        G[_IDX["X" + leg], 1] = sign * half / (c * c)
-        G[_IDX["beta" + leg], 1] = -1.0
-        G[_IDX["s" + leg], 1] = half * t / c
-    return G
+    c = math.cos(q[1])
+    dx = half / (c * c)  # d/dφ2 of (L3/2) tan φ2
+    ds = half * math.tan(q[1]) / c  # d/dφ2 of (L3/2) sec φ2
+    return np.array([
+        [1.0, -dx, 0.0, 0.0, 0.0],  # X1
+        [0.0, -1.0, 0.0, 0.0, 0.0],  # beta1
+        [0.0, ds, 0.0, 0.0, 0.0],  # s1
+        [1.0, dx, 0.0, 0.0, 0.0],  # X2
+        [0.0, -1.0, 0.0, 0.0, 0.0],  # beta2
+        [0.0, ds, 0.0, 0.0, 0.0],  # s2
+        [1.0, 0.0, 0.0, 0.0, 0.0],  # phi1..phi5
+        [0.0, 1.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 1.0],
+    ])
 
 
 def serial_velocity_bias(q: Array, v: Array, params: Params) -> Array:
@@ -230,6 +270,15 @@ def tree_state(
         check_serial_limits(q[None, :], p)
     G = serial_velocity_map(q, p)
     return _tree_from_serial(q[None, :], p)[0], G @ v, G @ a + serial_velocity_bias(q, v, p)
+
+
+def state_and_velocity_map(q: Array, v: Array, a: Array, params: Params) -> tuple[Array, Array, Array, Array]:
+    """Unchecked fused form for hot paths: ``(q_tree, v_tree, a_tree, S)`` of a serial motion."""
+    G = serial_velocity_map(q, params)
+    phi1, phi2 = float(q[0]), float(q[1])
+    offset, slide = 0.5 * params.L3 * math.tan(phi2), 0.5 * params.L3 / math.cos(phi2)
+    q_tree = np.array([phi1 - offset, -phi2, slide, phi1 + offset, -phi2, slide, *q.tolist()])
+    return q_tree, G @ v, G @ a + serial_velocity_bias(q, v, params), G @ _serial_from_actuator_rates(q, params)
 
 
 def actuator_configuration(
