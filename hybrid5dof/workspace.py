@@ -36,6 +36,7 @@ __all__ = [
     "WorkspaceCloud",
     "contains",
     "cross_section",
+    "exact_volume",
     "grid_axes",
     "joint_samples",
     "sample_workspace",
@@ -89,7 +90,7 @@ def _finite_limits(lower: Any, upper: Any, n: int) -> tuple[Array, Array]:
     hi = np.where(np.isinf(hi), math.pi, hi)
     if np.any(lo > hi):
         bad = int(np.argmax(lo > hi))
-        raise InvalidInput(f"joint {bad}: lower limit {lo[bad]!r} exceeds upper limit {hi[bad]!r}")
+        raise InvalidInput(f"joint {bad}: lower limit {float(lo[bad])!r} exceeds upper limit {float(hi[bad])!r}")
     return lo, hi
 
 
@@ -315,6 +316,19 @@ def volume(points: Any, voxel: float) -> float:
     """
     h = as_finite_float(voxel, "voxel")
     return voxel_count(points, h) * h**3
+
+
+def exact_volume(params: Params | None = None) -> float:
+    """Exact tool-point workspace volume of the hybrid robot [m³].
+
+    In the (x, y) plane the tool point runs on an arc of radius L1 about (0, −φ1); the arc is a
+    graph over x ∈ [−L1 sin φ2max, −L1 sin φ2min], and φ1 translates it along y, so the swept
+    area is that x-width × (φ1 range); φ3 extrudes it along z:
+    ``V = L1 (sin φ2max − sin φ2min) · Δφ1 · Δφ3``.
+    """
+    p = REFERENCE if params is None else params
+    lo, hi = p.lower, p.upper
+    return float(p.L1 * (math.sin(hi[1]) - math.sin(lo[1])) * (hi[0] - lo[0]) * (hi[2] - lo[2]))
 
 
 def contains(points: Any, params: Params | None = None, *, tol: float = 1e-9) -> Any:
