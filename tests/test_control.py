@@ -90,6 +90,23 @@ def test_computed_torque_gives_linear_error_dynamics_on_exact_model(robot, q, v,
     assert x_dot.shape == (0,)
 
 
+@pytest.fixture(scope="module")
+def rough_robot() -> hybrid5dof.Robot:
+    """The reference robot with joint friction (viscous and Coulomb) in its model."""
+    return hybrid5dof.load(
+        REFERENCE.replace(viscous_friction=(50.0, 5.0, 50.0, 1.0, 1.0), coulomb_friction=(20.0, 2.0, 20.0, 0.5, 0.5))
+    )
+
+
+@given(q=in_limit_q(), v=any_v(), qd=in_limit_q(), qd_dot=any_v())
+def test_computed_torque_compensates_model_friction_once(rough_robot, q, v, qd, qd_dot) -> None:
+    # The plant's forward dynamics subtracts its friction: exact error dynamics must survive.
+    tau, _ = ComputedTorque(rough_robot).output(0.0, q, v, Sample(qd, qd_dot, np.zeros(5)), np.zeros(0))
+    e_ddot = -rough_robot.forward_dynamics(q, v, tau)
+    np.testing.assert_allclose(e_ddot + 10.0 * (qd_dot - v) + 25.0 * (qd - q), 0.0, atol=1e-9)
+    assert np.any(rough_robot.friction_torque(v) != 0.0) or not np.any(v)
+
+
 def test_computed_torque_offset_decays_as_critically_damped(robot) -> None:
     offset = np.array([0.05, -0.1, 0.08, 0.3, -0.4])
     t, qs, _ = rk4(robot, ComputedTorque(robot), fixed(Q_CENTRE), Q_CENTRE + offset, np.zeros(5), 1.5, 5e-3)
@@ -125,8 +142,15 @@ def test_computed_torque_error_under_mass_error_is_bounded_by_the_predicted_dist
 
 # -- sliding mode -------------------------------------------------------------------------
 @given(q=in_limit_q(), v=any_v(), qd=in_limit_q(), qd_dot=any_v(), qd_ddot=any_v(10.0))
-def test_sliding_mode_on_exact_model_dissipates_the_sliding_variable(robot, q, v, qd, qd_dot, qd_ddot) -> None:
+def test_sliding_mode_on_exact_model_dissipates_the_sliding_variable(
+    robot, rough_robot, q, v, qd, qd_dot, qd_ddot
+) -> None:
     # With the exact model: M ṡ + C s + M Kd s = −K sat(s/φ), so each entry opposes s.
+    for model in (robot, rough_robot):
+        check_sliding_dissipation(model, q, v, qd, qd_dot, qd_ddot)
+
+
+def check_sliding_dissipation(robot, q, v, qd, qd_dot, qd_ddot) -> None:
     controller = SlidingMode(robot, lam=5.0, kd=5.0)
     tau, _ = controller.output(0.0, q, v, Sample(qd, qd_dot, qd_ddot), np.zeros(0))
     qddot = robot.forward_dynamics(q, v, tau)

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from .._checks import as_vector
 from ..errors import InvalidInput
 
-__all__ = ["Controller", "ReferenceLike", "as_gain", "check_reference", "model_viscous_friction", "plain_gain"]
+__all__ = ["Controller", "ReferenceLike", "as_gain", "check_reference", "model_friction", "plain_gain"]
 
 Array = NDArray[np.float64]
 
@@ -142,13 +142,13 @@ def plain_gain(gain: Array) -> float | list[float]:
     return [float(g) for g in gain]
 
 
-def model_viscous_friction(robot: Any) -> Array:
-    """The viscous friction coefficients the controller's model believes in, shape (nv,).
+def model_friction(robot: Any, v: Array) -> Array:
+    """Joint friction efforts the controller's model believes in at velocity ``v``, shape (nv,).
 
-    Taken from ``robot.params.viscous_friction`` for the hybrid robot, zeros for other robots
-    (Pinocchio models carry no friction the dynamics functions use).
+    ``robot.friction_torque(v)`` (viscous + smooth Coulomb, from ``params`` for the hybrid
+    robot) when the model has one, zeros otherwise.
     """
-    params = getattr(robot, "params", None)
-    if params is None:
+    friction_torque = getattr(robot, "friction_torque", None)
+    if friction_torque is None:
         return np.zeros(robot.nv)
-    return np.asarray(params.viscous_friction, dtype=float)
+    return np.asarray(friction_torque(v), dtype=float)

@@ -1,11 +1,13 @@
 """Computed-torque (inverse-dynamics) control, SPEC §6.
 
 ``a = q̈d + Kd (q̇d − q̇) + Kp (qd − q)``, ``τ = M(q) a + C(q, q̇) q̇ + g(q)`` (+ the model's
-viscous friction ``Fv q̇``). With an exact model the joint errors obey
-``ë + Kd ė + Kp e = 0`` decoupled per joint; the defaults Kp = 25, Kd = 10 give a double pole
-at −5 rad/s (an offset decays as ``(1 + 5t) e^(−5t)``, ≈1.2 s to 2 %). With a wrong model the
+joint friction ``τ_f(q̇)``, which :meth:`Robot.inverse_dynamics` includes). With an exact
+model the joint errors obey ``ë + Kd ė + Kp e = 0`` decoupled per joint; the defaults
+Kp = 25, Kd = 10 give a double pole at −5 rad/s (an offset decays as ``(1 + 5t) e^(−5t)``,
+≈1.2 s to 2 %). With a wrong model the
 mismatch enters as an acceleration disturbance ``M̂⁻¹ Δ`` filtered by that soft second-order
-loop, so e.g. a 20 % mass error leaves ≈ 0.2·ĝ/(M̂ Kp) of gravity sag (≈ 8 cm on the ram).
+loop, so e.g. a 20 % mass error leaves ≈ (0.2/1.2)·(a + M̂⁻¹ĥ)/Kp of error
+(≈ 8 cm of sag on the ram).
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .base import Array, Controller, as_gain, check_reference, model_viscous_friction, plain_gain
+from .base import Array, Controller, as_gain, check_reference, plain_gain
 
 __all__ = ["ComputedTorque"]
 
@@ -38,7 +40,6 @@ class ComputedTorque(Controller):
         self.nv = int(robot.nv)
         self.kp = as_gain(kp, self.nv, "kp")
         self.kd = as_gain(kd, self.nv, "kd")
-        self.viscous = model_viscous_friction(robot)
         self.name = "computed torque"
 
     def commanded_acceleration(self, q: Array, v: Array, reference: Any) -> Array:
@@ -47,11 +48,11 @@ class ComputedTorque(Controller):
         return qdd_a + self.kd * (qdd_v - v) + self.kp * (qd - q)
 
     def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
-        """Efforts ``τ = M a + C q̇ + g + Fv q̇`` (RNEA evaluates ``M a + C q̇ + g`` in one pass)."""
+        """Efforts ``τ = M a + C q̇ + g + τ_f(q̇)`` (one RNEA pass; ``τ_f`` is the model's friction)."""
         q = self.robot.check_q(q)
         v = self.robot.check_v(v)
         a = self.commanded_acceleration(q, v, reference)
-        tau = self.robot.inverse_dynamics(q, v, a) + self.viscous * v
+        tau = self.robot.inverse_dynamics(q, v, a)
         return tau, np.zeros(0)
 
     def describe(self) -> dict[str, Any]:

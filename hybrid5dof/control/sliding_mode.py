@@ -4,7 +4,7 @@ The report recommends adaptive or sliding-mode control against model error (SPEC
 the tracking error ``e = q − qd``, the sliding variable ``s = ė + Λ e`` and the reference
 velocity ``q̇r = q̇d − Λ e``::
 
-    τ = M̂(q) (q̈r − Kd s) + Ĉ(q, q̇) q̇r + ĝ(q) + F̂v q̇ − K ⊙ sat(s / φ)
+    τ = M̂(q) (q̈r − Kd s) + Ĉ(q, q̇) q̇r + ĝ(q) + τ̂_f(q̇) − K ⊙ sat(s / φ)
     K = ρ |M̂ q̈r + Ĉ q̇r + ĝ| + η ⊙ diag M̂
 
 Why it is robust: with the true model the loop is ``M ṡ + C s = −M̂ Kd s − K sat(s/φ) + Δ``,
@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from .base import Array, Controller, as_gain, check_reference, model_viscous_friction, plain_gain
+from .base import Array, Controller, as_gain, check_reference, model_friction, plain_gain
 
 __all__ = ["SlidingMode"]
 
@@ -66,7 +66,6 @@ class SlidingMode(Controller):
         self.model_error = as_gain(model_error, self.nv, "model_error", allow_zero=True)
         self.eta = as_gain(eta, self.nv, "eta")
         self.boundary = as_gain(boundary, self.nv, "boundary")
-        self.viscous = model_viscous_friction(robot)
         self.name = "sliding mode"
 
     def sliding_variable(self, q: Array, v: Array, reference: Any) -> Array:
@@ -83,11 +82,11 @@ class SlidingMode(Controller):
         s = e_dot + self.lam * e
         vr = qd_dot - self.lam * e
         ar = qd_ddot - self.lam * e_dot
-        M = self.robot.mass_matrix(q)
+        M = np.array(self.robot.mass_matrix(q))  # a copy: later calls reuse robot.data
         nominal = M @ ar + self.robot.coriolis_matrix(q, v) @ vr + self.robot.gravity(q)
         gain = self.model_error * np.abs(nominal) + self.eta * np.diag(M)
         switching = gain * np.clip(s / self.boundary, -1.0, 1.0)
-        tau = nominal - M @ (self.kd * s) + self.viscous * v - switching
+        tau = nominal - M @ (self.kd * s) + model_friction(self.robot, v) - switching
         return tau, np.zeros(0)
 
     def describe(self) -> dict[str, Any]:
