@@ -124,8 +124,11 @@ def test_power_balance_along_forward_dynamics(lossy_robot, q, v, tau) -> None:
         return lossy_robot.kinetic_energy(qs, vs) + lossy_robot.potential_energy(qs)
 
     dE_dt = (energy(h) - energy(-h)) / (2 * h)
-    power = v @ (tau - lossy_robot.friction_torque(v))
-    assert dE_dt == pytest.approx(power, rel=1e-6, abs=1e-5)
+    friction = lossy_robot.friction_torque(v)
+    power = v @ (tau - friction)
+    # Finite-difference error is relative to the gross power flows, not to their (possibly small) sum.
+    gross = 1.0 + np.abs(v) @ (np.abs(tau) + np.abs(friction) + np.abs(lossy_robot.gravity(q)))
+    assert abs(dE_dt - power) <= 1e-7 * gross
 
 
 def test_energy_is_conserved_in_a_short_free_motion(robot) -> None:
