@@ -1,0 +1,112 @@
+"""History: metrics against hand computations, CSV/NPZ round trips, rejections."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+
+from hybrid5dof.errors import InvalidInput
+from hybrid5dof.history import History, joint_units
+
+N, NV = 401, 2
+
+
+def synthetic(with_screws: bool = True) -> History:
+    """Two joints (prismatic, revolute) over one second; the error is known in closed form."""
+    t = np.linspace(0.0, 1.0, N)
+    q_ref = np.column_stack([np.sin(2 * np.pi * t), 0.5 * t])
+    error = np.column_stack([0.01 * np.sin(2 * np.pi * t), np.full(N, 0.002)])
+    q = q_ref - error
+    tau = np.column_stack([100.0 * np.cos(2 * np.pi * t), -3.0 + t])
+    poses = np.tile(np.eye(4), (N, 1, 1))
+    poses[:, :3, 3] = np.column_stack([t, np.zeros(N), np.zeros(N)])
+    tool_ref = poses[:, :3, 3] + np.array([0.0, 0.003, 0.004])  # constant 5 mm offset
+    screws = np.column_stack([t, -t]) if with_screws else None
+    forces = np.column_stack([50.0 * t, -80.0 * t]) if with_screws else None
+    return History(
+        t=t, q=q, qd=np.gradient(q, t, axis=0), qdd=np.zeros((N, NV)), tau=tau, q_ref=q_ref,
+        qd_ref=np.zeros((N, NV)), qdd_ref=np.zeros((N, NV)), tool_pose=poses, tool_ref=tool_ref,
+        X=screws, F=forces, joint_names=["slide", "turn"], units=["m", "rad"],
+        metadata={"trajectory": "synthetic", "controller": "none", "integrator": "rk4", "dt": 2.5e-3},
+    )
+
+
+def test_summary_matches_hand_computed_metrics():
+    s = synthetic().summary()
+    # RMS of 0.01 sin(2πt) over a whole period (sampled at both ends: N points, one duplicated phase)
+    samples = 0.01 * np.sin(2 * np.pi * np.linspace(0.0, 1.0, N))
+    assert s["rms_error"][0] == pytest.approx(np.sqrt(np.sum(samples**2) / N))
+    assert s["rms_error"][0] == pytest.approx(0.01 / np.sqrt(2), rel=5e-3)
+    assert s["max_error"] == pytest.approx([0.01, 0.002], rel=1e-4)
+    assert s["rms_error_overall"] == pytest.approx(np.sqrt((np.sum(samples**2) / N + 0.002**2) / 2))
+    assert s["rms_tool_error_m"] == pytest.approx(0.005)
+    assert s["max_tool_error_m"] == pytest.approx(0.005)
+    assert s["peak_tau"] == pytest.approx([100.0, 3.0])
+    assert s["peak_screw_force_N"] == pytest.approx([50.0, 80.0])
+    assert s["duration_s"] == pytest.approx(1.0)
+    assert s["steps"] == N - 1
+    assert s["units"] == ["m", "rad"]
+
+
+def test_summary_after_skips_the_transient_and_refuses_empty_windows():
+    history = synthetic()
+    assert history.summary(after=0.5)["max_error"][0] == pytest.approx(0.01, rel=1e-4)
+    with pytest.raises(InvalidInput, match=r"after=2.0 s leaves no sample; the run ends at 1 s"):
+        history.summary(after=2.0)
+
+
+def test_summary_text_uses_mm_and_mrad():
+    text = synthetic().summary_text()
+    assert "slide" in text and "mm" in text and "mrad" in text
+    assert "5 / 5 mm" in text  # tool error
+    assert "F1 / F2: 50 / 80 N" in text
+
+
+def test_csv_has_units_in_the_header_and_round_trips(tmp_path):
+    history = synthetic()
+    path = history.to_csv(tmp_path / "h.csv")
+    with path.open() as handle:
+        header = next(csv.reader(handle))
+    for column in ("t [s]", "q_slide [m]", "q_turn [rad]", "qd_turn [rad/s]", "qdd_slide [m/s^2]",
+                   "tau_slide [N]", "tau_turn [N·m]", "error_turn [rad]", "tool_ref_z [m]", "F2 [N]"):
+        assert column in header
+    table = np.loadtxt(path, delimiter=",", skiprows=1)
+    assert table.shape == (N, len(header))
+    np.testing.assert_array_equal(table[:, header.index("q_turn [rad]")], history.q[:, 1])
+    np.testing.assert_array_equal(table[:, header.index("error_slide [m]")], history.error[:, 0])
+    np.testing.assert_array_equal(table[:, header.index("X2 [m]")], history.X[:, 1])
+
+
+def test_npz_round_trip_keeps_every_array_and_the_metadata(tmp_path):
+    for with_screws in (True, False):
+        history = synthetic(with_screws)
+        back = History.from_npz(history.to_npz(tmp_path / f"h{with_screws}.npz"))
+        for name in ("t", "q", "qd", "qdd", "tau", "q_ref", "qd_ref", "qdd_ref", "tool_pose", "tool_ref"):
+            np.testing.assert_array_equal(getattr(back, name), getattr(history, name))
+        assert (back.X is None) == (not with_screws)
+        assert back.joint_names == history.joint_names and back.units == history.units
+        assert back.metadata == history.metadata
+
+
+def test_from_npz_rejects_missing_and_foreign_files(tmp_path):
+    with pytest.raises(InvalidInput, match=r"no such History file"):
+        History.from_npz(tmp_path / "missing.npz")
+    np.savez(tmp_path / "other.npz", a=np.zeros(3))
+    with pytest.raises(InvalidInput, match=r"is not a History archive \(missing \['t', 'q'"):
+        History.from_npz(tmp_path / "other.npz")
+
+
+def test_inconsistent_shapes_are_rejected():
+    good = synthetic()
+    with pytest.raises(InvalidInput, match=r"History.tau must have 401 rows"):
+        History(t=good.t, q=good.q, qd=good.qd, qdd=good.qdd, tau=good.tau[:-1], q_ref=good.q_ref,
+                qd_ref=good.qd_ref, qdd_ref=good.qdd_ref, tool_pose=good.tool_pose)
+    with pytest.raises(InvalidInput, match=r"History.qd must have shape \(401, 2\)"):
+        History(t=good.t, q=good.q, qd=good.qd[:, :1], qdd=good.qdd, tau=good.tau, q_ref=good.q_ref,
+                qd_ref=good.qd_ref, qdd_ref=good.qdd_ref, tool_pose=good.tool_pose)
+
+
+def test_joint_units_of_the_hybrid_robot(robot):
+    assert joint_units(robot.model) == ["m", "rad", "m", "rad", "rad"]
