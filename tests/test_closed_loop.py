@@ -228,3 +228,30 @@ def test_dynamics_refuse_bad_input(loop):
         loop.constraint_forces(np.zeros(5) + 0.1, np.zeros(5), np.zeros(4))
     with pytest.raises(InvalidInput, match=r"q_tree must have shape \(11,\)"):
         loop.to_serial(np.zeros(5), np.zeros(11))
+
+
+def test_baumgarte_stabilisation_closes_an_opened_loop_at_the_set_rate():
+    """Open leg 1 by 0.1 mm along its slide, start at rest, efforts 0, no gravity.
+
+    With Kp = 100 s⁻², Kd = 20 s⁻¹ (critically damped, ω = 10 s⁻¹) the closure error obeys
+    ë + Kd ė + Kp e = 0, so e(t) = e0 (1 + ω t) e^{−ω t}: 0.1991 e0 at t = 0.3 s.
+    """
+    loop = load_closed_loop(REFERENCE.replace(gravity=0.0), baumgarte=(100.0, 20.0))
+    q_tree = loop.tree_configuration([0.6, 0.2, 0.5, 0.0, 0.0])
+    q_tree[2] += 1e-4  # s1
+    v_tree = np.zeros(11)
+    e0, dt = loop.closure_residual(q_tree).position[0], 1e-3
+
+    def rate(x, y):
+        return y, loop.forward_dynamics(x, y, np.zeros(5))
+
+    for _ in range(300):
+        k1 = rate(q_tree, v_tree)
+        k2 = rate(q_tree + dt / 2 * k1[0], v_tree + dt / 2 * k1[1])
+        k3 = rate(q_tree + dt / 2 * k2[0], v_tree + dt / 2 * k2[1])
+        k4 = rate(q_tree + dt * k3[0], v_tree + dt * k3[1])
+        q_tree = q_tree + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        v_tree = v_tree + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+    assert e0 == pytest.approx(1e-4, rel=1e-9)
+    expected = (1 + 10 * 0.3) * math.exp(-10 * 0.3)
+    assert loop.closure_residual(q_tree).position[0] / e0 == pytest.approx(expected, rel=1e-3)

@@ -167,3 +167,15 @@ def test_rejects_bad_shapes_and_non_finite(loop):
         loop.closure_residual(np.zeros(5))
     with pytest.raises(InvalidInput, match=r"unknown tree joint 'beta3'; valid joints: \['X1'"):
         loop.from_actuators(0.0, 0.0, 0.5, 0.0, 0.0).joint("beta3")
+
+
+@given(q=in_limit_q())
+@settings(max_examples=20)
+def test_screw_positions_agree_with_the_parallel_module(q):
+    """Two independent implementations of SPEC §4 (hybrid5dof.parallel, written separately)."""
+    from hybrid5dof import parallel
+
+    x1, x2 = parallel.to_actuators(q[0], q[1])
+    q_tree = tree_configuration(q)
+    assert q_tree[TREE_JOINTS.index("X1")] == pytest.approx(float(x1), abs=1e-14)
+    assert q_tree[TREE_JOINTS.index("X2")] == pytest.approx(float(x2), abs=1e-14)
