@@ -262,7 +262,7 @@ class Robot:
     def kinetic_energy(self, q: Any, v: Any) -> float:
         """Kinetic energy T = ½ vᵀ M(q) v [J] (rotor inertia included)."""
         q, v = fast_pair(q, v, self._q_shape, self._v_shape)
-        return float(pin.computeKineticEnergy(self.model, self.data, q, v))
+        return pin.computeKineticEnergy(self.model, self.data, q, v)  # a Python float
 
     def potential_energy(self, q: Any) -> float:
         """Gravitational potential energy V(q) = −Σ mᵢ g·cᵢ [J], with g = ``model.gravity``.
@@ -271,7 +271,7 @@ class Robot:
         origin normal to gravity (z0 = 0 for the hybrid robot, so V = Σ mᵢ |g| zᵢ and V < 0
         below the base). Bodies fixed to the base are left out (constant).
         """
-        return float(pin.computePotentialEnergy(self.model, self.data, fast_vector(q, self._q_shape, "q")))
+        return pin.computePotentialEnergy(self.model, self.data, fast_vector(q, self._q_shape, "q"))  # a Python float
 
 
 def _serial_reference_locks(full: pin.Model, params: Params) -> np.ndarray:
