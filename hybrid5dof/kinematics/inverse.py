@@ -89,9 +89,8 @@ def _place(angle: float, reference: float, lower: float, upper: float) -> float:
     return min(inside, key=lambda v: abs(v - reference)) if inside else value
 
 
-def _limit_violations(q: Array, p: Params) -> list[str]:
+def _limit_violations(q: Array, lower: Array, upper: Array) -> list[str]:
     """Describe each joint outside its range; values within rounding of a limit are put on it."""
-    lower, upper = p.lower, p.upper
     near = (q >= lower - LIMIT_SLACK) & (q <= upper + LIMIT_SLACK)
     q[near] = np.clip(q[near], lower[near], upper[near])
     messages = []
@@ -128,12 +127,13 @@ def _branches(T: Array, p: Params) -> list[tuple[str, Array]]:
     return branches
 
 
-def _verify(q: Array, T: Array, p: Params, tol: float) -> None:
-    error = forward(q, p) - T
-    rotation_error, position_error = float(np.max(np.abs(error[:3, :3]))), float(np.max(np.abs(error[:3, 3])))
+def _verify(qs: Array, T: Array, p: Params, tol: float) -> None:
+    """Raise unless the closed-form FK of every row of ``qs`` (N, 5) gives ``T``."""
+    error = np.abs(forward(qs, p) - T)
+    rotation_error, position_error = float(error[:, :3, :3].max()), float(error[:, :3, 3].max())
     if rotation_error > tol or position_error > tol * max(1.0, float(np.max(np.abs(T[:3, 3])))):
         raise Hybrid5dofError(
-            f"internal check failed: FK of the IK solution {q.tolist()} misses the target by "
+            f"internal check failed: FK of the IK solutions {qs.tolist()} misses the target by "
             f"{rotation_error:.3g} (rotation entries) and {position_error:.3g} m; please report this"
         )
 
@@ -197,13 +197,16 @@ def inverse(
         )
     target = T.copy()
     target[:3, :3] = reachable_R
-    solutions, rejected = [], []
-    for label, q in _branches(target, p):
+    lower, upper = p.lower, p.upper
+    branches = _branches(target, p)
+    for _, q in branches:
         for joint in _PERIODIC:
             reference = q[joint] if seed_q is None else seed_q[joint]
-            q[joint] = _place(q[joint], reference, p.lower[joint], p.upper[joint])
-        _verify(q, target, p, tol)
-        violations = _limit_violations(q, p)
+            q[joint] = _place(q[joint], reference, lower[joint], upper[joint])
+    _verify(np.array([q for _, q in branches]), target, p, tol)
+    solutions, rejected = [], []
+    for label, q in branches:
+        violations = _limit_violations(q, lower, upper)
         if within_limits and violations:
             rejected.append(f"branch {label}: " + "; ".join(violations))
         else:

@@ -41,7 +41,7 @@ def nearest_reachable_rotation(R: Array) -> tuple[Array, float]:
     w = R[2, :]
     angle_to_u = math.acos(min(1.0, max(-1.0, float(w @ _U))))
     delta = angle_to_u - _CONE_ANGLE
-    cross = np.cross(w, _U)
+    cross = np.array([w[1] * _U[2] - w[2] * _U[1], w[2] * _U[0] - w[0] * _U[2], w[0] * _U[1] - w[1] * _U[0]])
     norm = float(np.linalg.norm(cross))
     # w = ±u: every direction across the cone is equally near; u ⟂ x, so x will do
     axis = cross / norm if norm > 1e-12 else np.array([1.0, 0.0, 0.0])
