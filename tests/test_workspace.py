@@ -99,6 +99,16 @@ def test_random_closed_form_equals_pinocchio_route(robot):
     assert np.allclose(a.points, b.points, atol=1e-12)
 
 
+def test_grid_shortcut_equals_full_pinocchio_grid(robot):
+    """φ4, φ5 do not move the tool point: each closed-form point stands for its φ4 × φ5 block."""
+    grid = (3, 4, 3, 2, 5)
+    short = sample_workspace(robot, grid=grid, method="closed_form")
+    full = sample_workspace(robot, grid=grid, method="pinocchio", chunk=50)
+    assert full.points.shape == (360, 3) and short.points.shape == (36, 3)
+    assert short.n_samples == full.n_samples == 360
+    assert np.allclose(full.points.reshape(36, 10, 3), short.points[:, None, :], atol=1e-12)
+
+
 def test_generic_robot_uses_pinocchio_fk():
     arm = Robot(pin.buildSampleModelManipulator(), "effector_body")
     cloud = sample_workspace(arm, samples=64, seed=7, chunk=16)
