@@ -36,7 +36,6 @@ REFERENCE_FRAMES = {
 
 Array = NDArray[np.float64]
 
-
 class Robot:
     """A fixed-base robot: a Pinocchio model, its data, geometry and a tool frame.
 
@@ -219,19 +218,6 @@ class Robot:
         """Friction efforts τ_f(v) = b ⊙ v + F_c ⊙ tanh(v / v_s), shape (nv,) [N or N·m]."""
         return self.friction.torque(fast_vector(v, self._v_shape, "v"))
 
-    def nonlinear_effects(self, q: Any, v: Any) -> Array:
-        """h(q, v) = C(q, v)·v + g(q) + τ_f(v), shape (nv,), so that τ = M a + h."""
-        q, v = fast_pair(q, v, self._q_shape, self._v_shape)
-        h = pin.nonLinearEffects(self.model, self.data, q, v)
-        if not self.friction.is_zero:
-            h += self.friction.torque(v)
-        return h
-
-    def inverse_dynamics(self, q: Any, v: Any, a: Any) -> Array:
-        """Joint efforts τ = M a + C v + g + τ_f(v) (RNEA plus friction), shape (nv,) [N or N·m]."""
-        q, v, a = fast_triple(q, v, a, self._q_shape, self._v_shape, "a")
-        tau = pin.rnea(self.model, self.data, q, v, a)
-        if not self.friction.is_zero:
     def mass_matrix(self, q: Any) -> Array:
         """Joint-space inertia matrix M(q) (CRBA, both triangles, rotor inertia included), shape (nv, nv)."""
         # The Python binding of crba copies the upper triangle into the lower one.
@@ -246,6 +232,19 @@ class Robot:
         """Generalised gravity g(q) = ∂V/∂q, shape (nv,) (joint efforts that hold the robot still)."""
         return pin.computeGeneralizedGravity(self.model, self.data, fast_vector(q, self._q_shape, "q"))
 
+    def nonlinear_effects(self, q: Any, v: Any) -> Array:
+        """h(q, v) = C(q, v)·v + g(q) + τ_f(v), shape (nv,), so that τ = M a + h."""
+        q, v = fast_pair(q, v, self._q_shape, self._v_shape)
+        h = pin.nonLinearEffects(self.model, self.data, q, v)
+        if not self.friction.is_zero:
+            h += self.friction.torque(v)
+        return h
+
+    def inverse_dynamics(self, q: Any, v: Any, a: Any) -> Array:
+        """Joint efforts τ = M a + C v + g + τ_f(v) (RNEA plus friction), shape (nv,) [N or N·m]."""
+        q, v, a = fast_triple(q, v, a, self._q_shape, self._v_shape, "a")
+        tau = pin.rnea(self.model, self.data, q, v, a)
+        if not self.friction.is_zero:
             tau += self.friction.torque(v)
         return tau
 
@@ -312,6 +311,8 @@ def load(params: Params | None = None) -> Robot:
     p = REFERENCE if params is None else params
     if not isinstance(p, Params):
         raise InvalidInput(f"params must be a hybrid5dof.Params, got {type(p).__name__}")
+    for link_index in range(1, 6):  # again here: a frozen dataclass can still be mutated behind its back
+        check_inertia(f"link {link_index}", *p.link(link_index))
     full, visual, collision, _ = build_full_model(p)
     locked = [full.getJointId(name) for name in PARALLEL_JOINTS]
     model, (visual, collision) = pin.buildReducedModel(full, [visual, collision], locked, _serial_reference_locks(full, p))
@@ -325,6 +326,4 @@ def load(params: Params | None = None) -> Robot:
     check_model_inertias(model)
     robot = Robot(model, "tool", visual_model=visual, collision_model=collision, params=p, name="hybrid5dof")
     check_mass_matrix(robot)
-    for link_index in range(1, 6):  # again here: a frozen dataclass can still be mutated behind its back
-        check_inertia(f"link {link_index}", *p.link(link_index))
     return robot
