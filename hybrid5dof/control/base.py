@@ -17,7 +17,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_vector
+from ..dynamics import fast_vector
 from ..errors import InvalidInput
 
 __all__ = ["Controller", "ReferenceLike", "as_gain", "check_reference", "model_friction", "plain_gain"]
@@ -74,7 +74,7 @@ def check_reference(reference: Any, size: int) -> tuple[Array, Array, Array]:
                 f"reference must have attributes q, qd, qdd (a JointSample); "
                 f"{type(reference).__name__} has no {field!r}"
             )
-        fields.append(as_vector(getattr(reference, field), size, f"reference.{field}"))
+        fields.append(fast_vector(getattr(reference, field), (size,), f"reference.{field}"))
     return fields[0], fields[1], fields[2]
 
 
@@ -128,7 +128,13 @@ class Controller:
 
     def check_state(self, x: Any) -> Array:
         """Return ``x`` as a finite (n_states,) array or raise :class:`InvalidInput`."""
-        return as_vector(x, self.n_states, "x (controller state)")
+        return fast_vector(x, (self.n_states,), "x (controller state)")
+
+    def check_measurement(self, q: Any, v: Any) -> tuple[Array, Array]:
+        """Return ``(q, v)`` as finite arrays of shapes (nq,), (nv,) of the controller's robot."""
+        robot = getattr(self, "robot", None)
+        nq = self.nv if robot is None else int(robot.nq)
+        return fast_vector(q, (nq,), "q"), fast_vector(v, (self.nv,), "v")
 
     def __repr__(self) -> str:
         gains = ", ".join(f"{k}={v}" for k, v in self.describe().items() if k != "name")

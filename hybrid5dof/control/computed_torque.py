@@ -49,8 +49,7 @@ class ComputedTorque(Controller):
 
     def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
         """Efforts ``τ = M a + C q̇ + g + τ_f(q̇)`` (one RNEA pass; ``τ_f`` is the model's friction)."""
-        q = self.robot.check_q(q)
-        v = self.robot.check_v(v)
+        q, v = self.check_measurement(q, v)
         a = self.commanded_acceleration(q, v, reference)
         tau = self.robot.inverse_dynamics(q, v, a)
         return tau, np.zeros(0)

@@ -118,8 +118,7 @@ class IndependentJointPID(Controller):
 
     def initial_state(self, q: Any, v: Any, reference: Any) -> Array:
         """Prefilter at rest on the start reference, derivative term at zero, current holding gravity."""
-        q = self.robot.check_q(q)
-        v = self.robot.check_v(v)
+        q, v = self.check_measurement(q, v)
         qd, _, _ = check_reference(reference, self.nv)
         target = self.gear * qd
         error = target - self.gear * q
@@ -146,8 +145,7 @@ class IndependentJointPID(Controller):
 
     def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
         """Joint efforts ``G Km i`` [N or N·m] and the state derivative, shapes (nv,), (n_states,)."""
-        q = self.robot.check_q(q)
-        v = self.robot.check_v(v)
+        q, v = self.check_measurement(q, v)
         x = self.check_state(x)
         voltage, error, xd_dot, r_dot = self._voltage_and_derivatives(q, reference, x)
         current = self._split(x)[2]

@@ -42,8 +42,7 @@ class PDGravity(Controller):
 
     def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
         """Efforts ``Kp e + Kd ė + g(q)``, shape (nv,)."""
-        q = self.robot.check_q(q)
-        v = self.robot.check_v(v)
+        q, v = self.check_measurement(q, v)
         qd, qd_dot, _ = check_reference(reference, self.nv)
         tau = self.kp * (qd - q) + self.kd * (qd_dot - v) + self.robot.gravity(q)
         return tau, np.zeros(0)

@@ -75,8 +75,7 @@ class SlidingMode(Controller):
 
     def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
         """Efforts of the Slotine–Li law with the boundary-layer switching term, shape (nv,)."""
-        q = self.robot.check_q(q)
-        v = self.robot.check_v(v)
+        q, v = self.check_measurement(q, v)
         qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
         e, e_dot = q - qd, v - qd_dot
         s = e_dot + self.lam * e

@@ -1,0 +1,68 @@
+"""Cost of one controller evaluation and of the DC-motor scenario (figures from one run).
+
+Run: ``.venv/bin/python benchmarks/bench_control.py`` (≈ 5 s). Prints µs per ``output`` call
+for each controller (the simulator calls it 4× per RK4 step), the ratio to one ABA call
+(the plant's share of a step), and the DC-motor scenario's wall time and metrics.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import NamedTuple
+
+import numpy as np
+
+import hybrid5dof
+from hybrid5dof.control import ComputedTorque, IndependentJointPID, PDGravity, SlidingMode, pid_step_scenario
+
+
+class Sample(NamedTuple):
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
+
+def per_call(function, repeats: int) -> float:
+    """Best-of-3 mean time per call [s]."""
+    best = np.inf
+    for _ in range(3):
+        start = time.perf_counter()
+        for _ in range(repeats):
+            function()
+        best = min(best, (time.perf_counter() - start) / repeats)
+    return best
+
+
+def main() -> None:
+    robot = hybrid5dof.load()
+    rng = np.random.default_rng(0)
+    q = np.array([0.8, 0.1, 0.6, 0.2, -0.3])
+    v = rng.normal(size=5)
+    reference = Sample(q + 0.01, rng.normal(size=5), rng.normal(size=5))
+    aba = per_call(lambda: robot.forward_dynamics(q, v, v), 20000)
+    print(f"ABA (plant) per call: {aba * 1e6:8.2f} µs")
+    controllers = [
+        ComputedTorque(robot),
+        PDGravity(robot, kp=1000.0, kd=100.0),
+        SlidingMode(robot),
+        IndependentJointPID(robot),
+    ]
+    for controller in controllers:
+        x = controller.initial_state(q, v, reference)
+        cost = per_call(lambda c=controller, x=x: c.output(0.0, q, v, reference, x), 10000)
+        print(f"{controller.name:>24}: {cost * 1e6:8.2f} µs per output()  ({cost / aba:5.1f}× ABA)")
+    for prefilter in (False, True):
+        start = time.perf_counter()
+        response = pid_step_scenario(prefilter=prefilter, dt=1e-4)
+        elapsed = time.perf_counter() - start
+        s = response.summary()
+        print(
+            f"DC-motor scenario (prefilter={prefilter}, 100001 samples): {elapsed * 1e3:7.1f} ms; "
+            f"overshoot {s['overshoot_percent']:.2f} %, rise {s['rise_time_s']:.4f} s, "
+            f"settling {s['settling_time_s']:.3f} s, load peak {s['load_peak_deviation_deg']:.3f}°, "
+            f"recovery {s['load_recovery_time_s']:.4f} s"
+        )
+
+
+if __name__ == "__main__":
+    main()
