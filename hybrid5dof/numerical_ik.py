@@ -109,7 +109,8 @@ def solve(
 
     Raises:
         InvalidInput: bad target, q0, weights, frame name, tol, damping or max_iter.
-        ConvergenceError: no convergence within ``max_iter`` (or a stall), with iterations and residual.
+        ConvergenceError: no convergence within ``max_iter`` (or a stall); the message gives the
+            iterations and residual, and its ``result`` attribute holds the :class:`IKResult`.
     """
     model = robot.model
     frame_id = robot.tool_frame_id if frame is None else robot.frame_id(frame)
@@ -157,9 +158,11 @@ def solve(
         q, error, current_to_target, residual = trial, trial_error, trial_transform, trial_residual
     result = IKResult(q=q, iterations=iterations, residual=residual, converged=residual <= tol)
     if not result.converged and raise_on_failure:
-        raise ConvergenceError(
+        failure = ConvergenceError(
             f"numerical IK did not converge after {iterations} iterations (max_iter={max_iter}): "
             f"residual {residual:.3g} > tol {tol:.3g}; the target may be unreachable, outside the joint "
             f"limits, or q0 too far (pass raise_on_failure=False to get the best q found)"
         )
+        failure.result = result  # type: ignore[attr-defined]  # the best q found, for callers that catch
+        raise failure
     return result

@@ -194,23 +194,23 @@ def test_joint_limit_rejections_name_joint_and_excess() -> None:
 
 def test_rejects_what_is_not_a_rigid_transform() -> None:
     good = kinematics.forward([0.5, 0.3, 0.5, 0.0, 0.0])
-    with pytest.raises(InvalidInput, match=r"T must have shape \(4, 4\)"):
+    with pytest.raises(UnreachablePose, match=r"not a rigid transform: T must have shape \(4, 4\)"):
         kinematics.inverse(good[:3])
     bad = good.copy()
     bad[0, 3] = float("nan")
-    with pytest.raises(InvalidInput, match=r"T must be finite"):
+    with pytest.raises(UnreachablePose, match=r"not a rigid transform: T must be finite"):
         kinematics.inverse(bad)
     bad = good.copy()
     bad[3, 0] = 0.1
-    with pytest.raises(InvalidInput, match=r"last row is \[0\.1, 0\.0, 0\.0, 1\.0\]"):
+    with pytest.raises(UnreachablePose, match=r"last row is \[0\.1, 0\.0, 0\.0, 1\.0\]"):
         kinematics.inverse(bad)
     bad = good.copy()
     bad[:3, :3] *= 1.01
-    with pytest.raises(InvalidInput, match=r"not orthonormal: max \|RᵀR − I\| = 0\.02"):
+    with pytest.raises(UnreachablePose, match=r"not orthonormal: max \|RᵀR − I\| = 0\.02"):
         kinematics.inverse(bad)
     bad = good.copy()
     bad[:3, 0] *= -1.0
-    with pytest.raises(InvalidInput, match=r"det = -1.*reflections refused"):
+    with pytest.raises(UnreachablePose, match=r"det = -1.*reflections refused"):
         kinematics.inverse(bad)
     with pytest.raises(InvalidInput, match=r"tol must be > 0"):
         kinematics.inverse(good, tol=0.0)

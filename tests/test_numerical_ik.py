@@ -81,8 +81,9 @@ def test_joint_limits_are_respected_by_clamping(robot) -> None:
 
 def test_max_iter_exhaustion_raises(robot) -> None:
     T = kinematics.forward([1.5, 0.8, 1.0, 3.0, 2.0])
-    with pytest.raises(ConvergenceError, match=r"after 1 iterations \(max_iter=1\)"):
+    with pytest.raises(ConvergenceError, match=r"after 1 iterations \(max_iter=1\)") as caught:
         numerical_ik.solve(robot, T, np.zeros(5), max_iter=1)
+    assert caught.value.result.iterations == 1 and not caught.value.result.converged
 
 
 def test_bad_inputs(robot) -> None:

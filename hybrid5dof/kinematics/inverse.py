@@ -176,17 +176,21 @@ def inverse(
         ``approximate=True`` an :class:`ApproximateIK` instead.
 
     Raises:
-        InvalidInput: T not a finite 4×4 rigid transform (shape, NaN, non-orthonormal,
-            det ≠ 1, bad last row), or a bad seed/tol.
-        UnreachablePose: orientation outside the reachable family R32 − R33 = 1 (with the
-            angular distance; unless ``approximate``), |px| > L1, or no solution inside the
-            joint limits (each joint that leaves its range and by how much).
+        UnreachablePose: T is not a finite 4×4 rigid transform (shape, NaN, non-orthonormal,
+            det ≠ 1, bad last row); the orientation is outside the reachable family
+            R32 − R33 = 1 (with the angular distance; unless ``approximate``); |px| > L1; or
+            no solution lies inside the joint limits (each joint that leaves its range and
+            by how much).
+        InvalidInput: a bad seed or tol.
     """
     p = REFERENCE if params is None else params
     tol = as_finite_float(tol, "tol")
     if tol <= 0.0:
         raise InvalidInput(f"tol must be > 0, got {tol!r}")
-    T = check_rigid_transform(T, tol)
+    try:
+        T = check_rigid_transform(T, tol)
+    except InvalidInput as exc:  # an impossible pose is unreachable too (UnreachablePose ⊂ InvalidInput)
+        raise UnreachablePose(f"target is not a rigid transform: {exc}") from exc
     seed_q = None if seed is None else as_vector(seed, 5, "seed")
     reachable_R, residual = nearest_reachable_rotation(T[:3, :3])
     if residual > tol and not approximate:
