@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidInput
+from ..errors import InfeasibleTrajectory, InvalidInput
 
 __all__ = ["CONTROLLERS", "TRAJECTORIES", "build_controller", "build_trajectory", "register", "run", "write_outputs"]
 
@@ -104,11 +104,16 @@ def run(args: argparse.Namespace, *, progress: bool) -> Any:
         plant = load(mass_perturbed(robot.params, args.mass_error))
     traj = build_trajectory(args.trajectory)
     controller = build_controller(args.controller, robot, traj, args.kp, args.kd)
-    history = simulate(
-        robot, traj, controller, args.dt, duration=args.duration, integrator=args.integrator, plant=plant,
-        closed_loop=args.closed_loop, control_period=args.control_period,
-        allow_limit_violations=args.allow_limit_violations, progress=progress,
-    )
+    try:
+        history = simulate(
+            robot, traj, controller, args.dt, duration=args.duration, integrator=args.integrator, plant=plant,
+            closed_loop=args.closed_loop, control_period=args.control_period,
+            allow_limit_violations=args.allow_limit_violations, progress=progress,
+        )
+    except InfeasibleTrajectory as exc:
+        if "--allow-limit-violations" in str(exc):
+            raise
+        raise InfeasibleTrajectory(f"{str(exc).rstrip()}\n(pass --allow-limit-violations to run it anyway)") from exc
     if args.mass_error:
         history.metadata["plant"] = f"link masses and inertias ×{1.0 + args.mass_error:g} (controller nominal)"
     return history
