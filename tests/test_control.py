@@ -290,3 +290,15 @@ def test_joint_pid_rejects_a_wrong_state_size(robot) -> None:
 @given(kp=st.floats(0.1, 100.0), kd=st.floats(0.1, 100.0))
 def test_describe_reports_the_gains(robot, kp: float, kd: float) -> None:
     assert ComputedTorque(robot, kp=kp, kd=kd).describe() == {"name": "computed torque", "kp": kp, "kd": kd}
+
+
+def test_computed_torque_tracks_the_saddle_exactly_with_an_exact_model(robot) -> None:
+    # The package's own trajectory samples (hybrid5dof.trajectory.JointSample) drive it directly.
+    from hybrid5dof import trajectory
+
+    saddle = trajectory.saddle()
+    start = saddle.joint(0.0)
+    assert isinstance(start, trajectory.JointSample)
+    t, qs, _ = rk4(robot, ComputedTorque(robot), saddle.joint, start.q, start.qd, 0.3, 1e-3)
+    errors = np.array([saddle.joint(tk).q - q for tk, q in zip(t, qs, strict=True)])
+    assert np.abs(errors).max() < 1e-8
