@@ -58,7 +58,8 @@ def test_dynamics_identities(arm, seed):
 
 
 def test_numerical_ik_round_trip(arm):
-    numerical_ik = pytest.importorskip("hybrid5dof.numerical_ik")
+    from hybrid5dof import numerical_ik
+
     rng = np.random.default_rng(11)
     for _ in range(5):
         q_goal, _, _ = _state(arm, int(rng.integers(1 << 30)))
