@@ -278,3 +278,17 @@ def test_unreachable_paths_are_rejected_with_the_time():
 def test_bad_input_is_rejected(call, match):
     with pytest.raises(InvalidInput, match=match):
         call()
+
+
+def test_held_orientation_other_than_zero(robot, params):
+    path = traj.line([0.1, -0.8, -1.4], [-0.2, -1.1, -1.7], 1.5, psi=0.7, phi5=0.3)
+    t = np.linspace(0.0, 1.5, 31)
+    joint = path.joint(t)
+    np.testing.assert_allclose(joint.q[:, 1] + joint.q[:, 3], 0.7, atol=1e-15)  # ψ = φ2 + φ4 held
+    np.testing.assert_allclose(joint.q[:, 4], 0.3, atol=0.0)
+    # R depends on ψ and φ5 only (SPEC §4), so every sample has the pose of [0, 0, 0, ψ, φ5].
+    R = forward(np.array([0.0, 0.0, 0.0, 0.7, 0.3]), params)[:3, :3]
+    np.testing.assert_allclose(forward(joint.q, params)[:, :3, :3], np.broadcast_to(R, (t.size, 3, 3)), atol=1e-12)
+    for k in range(0, t.size, 5):
+        np.testing.assert_allclose(robot.jacobian(joint.q[k]) @ joint.qd[k], np.r_[path.task(t[k]).v, 0, 0, 0],
+                                   atol=1e-10)
