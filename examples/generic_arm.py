@@ -34,7 +34,9 @@ def run(name: str, out: Path) -> None:
     print(f"ABA(RNEA) error: {np.abs(arm.forward_dynamics(q_start, v, tau) - v).max():.2e}")
     print(f"smallest eigenvalue of M: {np.linalg.eigvalsh(arm.mass_matrix(q_start))[0]:.3e}")
 
-    result = numerical_ik.solve(arm, arm.fk(q_goal), q_start)
+    # a local method: seed it near the answer (here, the goal perturbed by ~0.2 rad per joint)
+    seed = np.clip(q_goal + rng.normal(0.0, 0.2, arm.nq), lower, upper)
+    result = numerical_ik.solve(arm, arm.fk(q_goal), seed)
     print(f"numerical IK: converged={result.converged} in {result.iterations} iterations, "
           f"residual {result.residual:.2e}")
 
