@@ -1,0 +1,97 @@
+"""Simulation speed: the 12 s saddle at 1 kHz under computed torque, continuous control.
+
+Prints, from one run:
+* RK4 (target ≥ 25× real time) and semi-implicit Euler (target ≥ 100×) with the toolkit's
+  ComputedTorque, and with a lean computed torque written here on raw Pinocchio calls (to
+  separate the simulator's own overhead from the controller's input checks);
+* each against the time of the same number of bare Pinocchio calls (crba + nonLinearEffects for
+  the control law and aba for the plant, once per stage; also rnea + aba, which is what the
+  controllers actually call);
+* the sampled-mode (zero-order hold) tracking error at 1 kHz, 500 Hz and 250 Hz.
+
+Figures are provisional on a shared machine.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pinocchio as pin
+
+import hybrid5dof
+from hybrid5dof import control, trajectory
+from hybrid5dof.simulation import simulate
+
+
+class LeanComputedTorque:
+    """Computed torque straight on Pinocchio: τ = RNEA(q, v, a) = M a + C v + g, no input checks."""
+
+    n_states = 0
+    name = "lean computed torque"
+
+    def __init__(self, robot: hybrid5dof.Robot, kp: float = 25.0, kd: float = 10.0) -> None:
+        self.model, self.data = robot.model, robot.model.createData()
+        self.kp, self.kd = kp, kd
+        self.empty = np.zeros(0)
+
+    def reset(self) -> None:
+        pass
+
+    def initial_state(self, q, v, reference):
+        return self.empty
+
+    def output(self, t, q, v, reference, x):
+        a = reference.qdd + self.kd * (reference.qd - v) + self.kp * (reference.q - q)
+        return pin.rnea(self.model, self.data, q, v, a), self.empty
+
+    def describe(self):
+        return {"name": self.name}
+
+
+def raw_pinocchio_time(robot: hybrid5dof.Robot, calls: int, *, rnea: bool = False) -> float:
+    """Seconds for ``calls`` × (crba + nonLinearEffects + aba), or (rnea + aba), on fixed arrays."""
+    model, data = robot.model, robot.model.createData()
+    q, v, tau = np.array([0.5, 0.2, 0.6, 0.1, 0.0]), np.full(5, 0.3), np.full(5, 10.0)
+    start = time.perf_counter()
+    if rnea:
+        for _ in range(calls):
+            pin.rnea(model, data, q, v, tau)
+            pin.aba(model, data, q, v, tau)
+    else:
+        for _ in range(calls):
+            pin.crba(model, data, q)
+            pin.nonLinearEffects(model, data, q, v)
+            pin.aba(model, data, q, v, tau)
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    robot = hybrid5dof.load()
+    saddle = trajectory.saddle()
+    steps = round(saddle.duration / 1e-3)
+    print(f"saddle {saddle.duration:g} s at 1 kHz ({steps} steps), computed torque, continuous control")
+    print(f"{'integrator':>20} {'controller':>22} {'wall [s]':>9} {'× real time':>12} {'target':>7} "
+          f"{'÷ raw pin':>10} {'max |e|':>9}")
+    for integrator, stages, target in (("rk4", 4, 25), ("semi-implicit-euler", 1, 100)):
+        raw = raw_pinocchio_time(robot, stages * steps + 1)
+        raw_rnea = raw_pinocchio_time(robot, stages * steps + 1, rnea=True)
+        for ctrl in (control.ComputedTorque(robot), LeanComputedTorque(robot)):
+            history = simulate(robot, saddle, ctrl, 1e-3, integrator=integrator)
+            wall = history.metadata["wall_time_s"]
+            speed = saddle.duration / wall
+            print(f"{integrator:>20} {ctrl.name:>22} {wall:9.3f} {speed:12.1f} {target:>6}× {wall / raw:10.1f} "
+                  f"{np.max(np.abs(history.error)):9.2e}")
+        print(f"{'':>20} {'bare crba+nle+aba':>22} {raw:9.3f} {saddle.duration / raw:12.1f}")
+        print(f"{'':>20} {'bare rnea+aba':>22} {raw_rnea:9.3f} {saddle.duration / raw_rnea:12.1f}")
+    print("\nsampled control (zero-order hold), RK4 at dt = 1 ms, computed torque:")
+    for rate in (1000, 500, 250):
+        history = simulate(robot, saddle, control.ComputedTorque(robot), 1e-3, control_period=1.0 / rate)
+        s = history.summary()
+        print(f"  {rate:4d} Hz: max joint error {s['max_error_overall']:.3e}, "
+              f"RMS tool error {1e3 * s['rms_tool_error_m']:.4f} mm, "
+              f"max tool error {1e3 * s['max_tool_error_m']:.4f} mm")
+
+
+if __name__ == "__main__":
+    main()
