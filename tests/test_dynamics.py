@@ -117,17 +117,18 @@ def test_kinetic_energy_is_half_vt_m_v_with_rotor_inertia(lossy_robot, q, v) -> 
 def test_power_balance_along_forward_dynamics(lossy_robot, q, v, tau) -> None:
     """d(T + V)/dt = q̇ᵀ (τ − τ_f(q̇)) at any state, with q̈ = ABA(τ); dE/dt by central differences."""
     a = lossy_robot.forward_dynamics(q, v, tau)
-    h = 1e-5
+    h = 1e-4
 
     def energy(s: float) -> float:
         qs, vs = q + s * v + 0.5 * s * s * a, v + s * a
         return lossy_robot.kinetic_energy(qs, vs) + lossy_robot.potential_energy(qs)
 
-    dE_dt = (energy(h) - energy(-h)) / (2 * h)
+    # Fourth-order central difference: truncation ~h⁴, round-off ~1e-16·|E|/h.
+    dE_dt = (energy(-2 * h) - 8 * energy(-h) + 8 * energy(h) - energy(2 * h)) / (12 * h)
     friction = lossy_robot.friction_torque(v)
     power = v @ (tau - friction)
-    # Finite-difference error is relative to the gross power flows, not to their (possibly small) sum.
-    gross = 1.0 + np.abs(v) @ (np.abs(tau) + np.abs(friction) + np.abs(lossy_robot.gravity(q)))
+    # The error is relative to the gross power flows and the energy level, not to their (possibly small) sum.
+    gross = 1.0 + np.abs(v) @ (np.abs(tau) + np.abs(friction) + np.abs(lossy_robot.gravity(q))) + abs(energy(0.0))
     assert abs(dE_dt - power) <= 1e-7 * gross
 
 
