@@ -44,6 +44,7 @@ class SerialPlant:
         self.friction = None if friction is None or friction.is_zero else friction
         self.disturbance = disturbance
         self.effort = np.zeros(self.n)
+        self.plain = disturbance is None and self.friction is None  # τ goes to ABA untouched
 
     def initial_state(self, q0: Array, v0: Array) -> Array:
         """Mechanical state ``[q, v]`` at t0, shape (2 nv,)."""
@@ -71,7 +72,8 @@ class SerialPlant:
         n = self.n
         q, v = y[:n], y[n:]
         out[:n] = v
-        out[n:] = pin.aba(self.model, self.data, q, v, self.applied_effort(t, q, v, tau))
+        effort = tau if self.plain else self.applied_effort(t, q, v, tau)
+        out[n:] = pin.aba(self.model, self.data, q, v, effort)
         return out[n:]
 
 
@@ -200,14 +202,17 @@ def integrate(
     measure = plant.measure
     sampled = hold_every > 0
     period = hold_every * dt
+    has_states = y.size > ms
 
     def stage(t: float, ref: Any, state: Array, out: Array, control: bool) -> Array:
+        mech = state[:ms]
         if control:
-            q, v = measure(state[:ms])
+            q, v = measure(mech)
             command, x_dot = output(t, q, v, ref, state[ms:])
-            tau[:] = command
-            out[ms:] = x_dot
-        return rate(t, state[:ms], tau, out[:ms])
+            tau[:] = command  # copied at once: the controller may hand out a buffer it reuses
+            if has_states:
+                out[ms:] = x_dot
+        return rate(t, mech, tau, out[:ms])
 
     for k in range(n_steps + 1):
         t = k * dt

@@ -56,14 +56,13 @@ def mass_perturbed(params: Params, error: float) -> Params:
 def _check_feasible(robot: Any, trajectory: Any, dt: float, q_ref: Array, t: Array) -> None:
     """Raise :class:`InfeasibleTrajectory` if the reference leaves the robot's joint limits.
 
-    Uses :func:`hybrid5dof.feasibility.check` for the hybrid robot when it is available; else
-    checks the whole trajectory (every ``dt`` over ``[0, duration]``) and the simulated window.
+    The hybrid robot goes through :func:`hybrid5dof.feasibility.check`; then (and for any other
+    robot) the whole trajectory (every ``dt`` over ``[0, duration]``) and the simulated window
+    are held against ``robot.q_lower`` / ``q_upper``.
     """
-    try:
+    if getattr(robot, "params", None) is not None:
         from .feasibility import check
-    except ImportError:
-        check = None
-    if check is not None and getattr(robot, "params", None) is not None:
+
         check(robot, trajectory, dt=dt).raise_if_infeasible()
     if hasattr(trajectory, "times"):
         whole = np.asarray(trajectory.times(dt), dtype=float)
