@@ -9,10 +9,10 @@ import numpy as np
 import pinocchio as pin
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import best_of, machine  # noqa: E402
+from _common import best_of, machine
 
-import hybrid5dof  # noqa: E402
-from hybrid5dof import kinematics  # noqa: E402
+import hybrid5dof
+from hybrid5dof import kinematics
 
 
 def main() -> None:
@@ -27,7 +27,7 @@ def main() -> None:
     def pinocchio_loop() -> None:
         for q in Q[:n_loop]:
             pin.framesForwardKinematics(model, data, q)
-            data.oMf[tool].homogeneous
+            _ = data.oMf[tool].homogeneous
 
     t_loop = best_of(pinocchio_loop, repeat=2) * n_batch / n_loop
     print(f"machine: {machine()}")

@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 
 from .errors import InvalidInput
 
-__all__ = ["as_batch", "as_vector", "as_matrix", "as_finite_float"]
+__all__ = ["as_batch", "as_finite_float", "as_matrix", "as_vector"]
 
 
 def _as_float_array(value: Any, name: str) -> NDArray[np.float64]:

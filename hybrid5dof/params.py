@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from .errors import InvalidParameters
 
-__all__ = ["Params", "REFERENCE", "JOINT_NAMES", "pseudo_inertia", "check_inertia"]
+__all__ = ["JOINT_NAMES", "REFERENCE", "Params", "check_inertia", "pseudo_inertia"]
 
 #: Names of the equivalent serial joints, in the order of ``q``.
 JOINT_NAMES = ("phi1", "phi2", "phi3", "phi4", "phi5")
@@ -83,7 +83,9 @@ def check_inertia(name: str, mass: float, com: Any, inertia_com: Any, *, allow_m
     com_a = np.asarray(com, dtype=float)
     inertia = np.asarray(inertia_com, dtype=float)
     if com_a.shape != (3,) or inertia.shape != (3, 3):
-        raise InvalidParameters(f"{name}: COM must be shape (3,) and inertia (3, 3), got {com_a.shape}, {inertia.shape}")
+        raise InvalidParameters(
+            f"{name}: COM must be shape (3,) and inertia (3, 3), got {com_a.shape}, {inertia.shape}"
+        )
     if not (math.isfinite(mass) and np.all(np.isfinite(com_a)) and np.all(np.isfinite(inertia))):
         raise InvalidParameters(f"{name}: mass, COM and inertia must be finite (mass={mass!r})")
     if mass < 0.0 or (mass == 0.0 and not allow_massless):
@@ -237,7 +239,9 @@ def _validate(p: Params) -> None:
             )
     phi2_max = max(abs(lower[1]), abs(upper[1]))
     if phi2_max >= math.pi / 2:
-        raise InvalidParameters(f"φ2 limits must lie inside (−π/2, π/2) rad (the screw map is singular at ±π/2), got {phi2_max!r}")
+        raise InvalidParameters(
+            f"φ2 limits must lie inside (−π/2, π/2) rad (the screw map is singular at ±π/2), got {phi2_max!r}"
+        )
     for name in ("velocity_limits", "effort_limits"):
         values = np.asarray(getattr(p, name), dtype=float)
         if values.shape != (5,) or np.any(np.isnan(values)) or np.any(values <= 0.0):

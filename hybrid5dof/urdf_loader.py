@@ -63,6 +63,8 @@ def from_urdf(
             visual = pin.buildGeomFromUrdfString(model, text, pin.GeometryType.VISUAL, package_dirs=dirs)
             collision = pin.buildGeomFromUrdfString(model, text, pin.GeometryType.COLLISION, package_dirs=dirs)
         except (RuntimeError, ValueError, OSError) as exc:
-            raise ModelError(f"could not load the URDF geometry ({path or 'string'}) with package_dirs={dirs}: {exc}") from exc
+            raise ModelError(
+                f"could not load the URDF geometry ({path or 'string'}) with package_dirs={dirs}: {exc}"
+            ) from exc
     frame = tool_frame if tool_frame is not None else model.frames[len(model.frames) - 1].name
     return Robot(model, frame, visual_model=visual, collision_model=collision, name=name or root.get("name"))

@@ -44,7 +44,7 @@ def test_vectorised_forward_equals_loop():
     Q = rng.uniform(-3, 3, size=(200, 5))
     batch = kinematics.forward(Q)
     assert batch.shape == (200, 4, 4)
-    for q, T in zip(Q, batch):
+    for q, T in zip(Q, batch, strict=True):
         assert np.array_equal(kinematics.forward(q), T)
 
 

@@ -43,7 +43,7 @@ def test_params_are_frozen_and_hashable():
     with pytest.raises(AttributeError):
         REFERENCE.L0 = 2.0  # type: ignore[misc]
     assert hash(REFERENCE) == hash(Params())
-    assert REFERENCE == Params()
+    assert Params() == REFERENCE
 
 
 @pytest.mark.parametrize(
@@ -121,7 +121,7 @@ def test_nonfinite_inertia_refused():
 
 def test_derived_nut_and_block_masses():
     assert REFERENCE.nut_mass + REFERENCE.block_mass == pytest.approx(REFERENCE.nut_block_mass)
-    x, y, z = REFERENCE.block_size
+    x, y, _ = REFERENCE.block_size
     assert REFERENCE.block_inertia[2, 2] == pytest.approx(REFERENCE.block_mass * (x * x + y * y) / 12)
     zero = REFERENCE.replace(nut_block_mass=0.0)
     assert zero.nut_mass == 0.0 and np.all(zero.block_inertia == 0.0)

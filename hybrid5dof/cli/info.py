@@ -46,7 +46,7 @@ def _run(args: argparse.Namespace) -> int:
         print(json.dumps(info, indent=2))
         return 0
     print(f"{info['name']}: nq = {info['nq']}, nv = {info['nv']}, joints {', '.join(info['joints'])}")
-    for name, lo, hi in zip(info["joints"], info["q_lower"], info["q_upper"]):
+    for name, lo, hi in zip(info["joints"], info["q_lower"], info["q_upper"], strict=True):
         rng = "unlimited" if lo is None else f"[{lo:+.4f}, {hi:+.4f}]"
         print(f"  {name}: {rng}")
     print(f"M[0,0] (mass carried by phi1) = {info['moving_mass_kg']:.4f} kg")

@@ -33,6 +33,7 @@ __all__ = [
 CONVENTIONS = ("modified", "standard")
 
 Array = NDArray[np.float64]
+JointType = Literal["revolute", "prismatic", "fixed"]
 
 
 @dataclass(frozen=True)
@@ -57,7 +58,7 @@ class DHLink:
     a: float
     d: float
     theta: float
-    joint: Literal["revolute", "prismatic", "fixed"]
+    joint: JointType
     name: str = ""
     lower: float = -np.inf
     upper: float = np.inf
@@ -148,7 +149,7 @@ def hybrid_dh_table(params: Params | None = None) -> list[DHLink]:
     """
     p = REFERENCE if params is None else params
     quarter = np.pi / 4
-    geometry = [
+    geometry: list[tuple[float, float, float, float, JointType, str]] = [
         (np.pi / 2, 0.0, 0.0, 0.0, "prismatic", "phi1"),
         (np.pi / 2, 0.0, 0.0, 0.0, "revolute", "phi2"),
         (0.0, 0.0, p.L0, np.pi / 2, "prismatic", "phi3"),

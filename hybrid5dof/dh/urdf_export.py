@@ -68,7 +68,9 @@ def to_urdf(model: pin.Model, visual_model: pin.GeometryModel | None = None, *, 
         joint = model.joints[joint_id]
         kind = joint.shortname().replace("JointModel", "")
         if kind not in _AXES:
-            raise ModelError(f"joint {model.names[joint_id]!r} is {joint.shortname()}; URDF export supports {sorted(_AXES)}")
+            raise ModelError(
+                f"joint {model.names[joint_id]!r} is {joint.shortname()}; URDF export supports {sorted(_AXES)}"
+            )
         link_name = f"{model.names[joint_id]}_link"
         link_of[joint_id] = link_name
         links[joint_id] = ET.SubElement(robot, "link", name=link_name)
