@@ -256,7 +256,7 @@ def _history(robot: Any, plant: Any, trajectory: Any, controller: Any, record: R
     tool_ref = None
     if hasattr(trajectory, "task"):
         tool_ref = np.array(np.asarray(trajectory.task(t).p), dtype=float)
-    elif robot.params is not None:
+    else:  # a joint-space reference: the tool position it implies
         tool_ref = _tool_poses(robot, q_ref)[:, :3, 3].copy()
     screws, forces = _screw_records(robot, record.q, record.tau)
     describe = controller.describe() if hasattr(controller, "describe") else {"name": str(controller)}
