@@ -1,6 +1,6 @@
 """Benchmark: toolkit dynamics calls vs the raw Pinocchio calls, and batched RNEA throughput.
 
-Prints, for each call, the best-of-5 time per call of the toolkit method (input checks,
+Prints, for each call, the best time per call (9 alternating rounds) of the toolkit method (input checks,
 friction) and of the bare Pinocchio function on the same model/data, and their ratio
 (target ≤ 2×). Then the batched inverse dynamics over 1e5 states (states/s), against a
 bare Python loop over ``pin.rnea``. Runs in a few seconds; figures are from one run.
@@ -27,6 +27,15 @@ def _per_call(function, number: int = 20000) -> float:
     return min(timeit.repeat(function, number=number, repeat=5)) / number
 
 
+def _paired(toolkit, raw, number: int = 10000, rounds: int = 9) -> tuple[float, float]:
+    """Best seconds per call of two functions timed in alternation (a busy machine hits both alike)."""
+    best_toolkit = best_raw = float("inf")
+    for _ in range(rounds):
+        best_toolkit = min(best_toolkit, timeit.timeit(toolkit, number=number) / number)
+        best_raw = min(best_raw, timeit.timeit(raw, number=number) / number)
+    return best_toolkit, best_raw
+
+
 def main() -> None:
     robot = hybrid5dof.load()
     model, data = robot.model, robot.data
@@ -45,7 +54,7 @@ def main() -> None:
     }
     print(f"{'call':<20}{'toolkit [µs]':>14}{'raw pin [µs]':>14}{'ratio':>8}")
     for name, (toolkit, raw) in pairs.items():
-        t_toolkit, t_raw = _per_call(toolkit), _per_call(raw)
+        t_toolkit, t_raw = _paired(toolkit, raw)
         print(f"{name:<20}{t_toolkit * 1e6:>14.3f}{t_raw * 1e6:>14.3f}{t_toolkit / t_raw:>8.2f}")
 
     lossy = hybrid5dof.load(hybrid5dof.REFERENCE.replace(viscous_friction=(1.0,) * 5, coulomb_friction=(1.0,) * 5))
