@@ -28,7 +28,7 @@ from pinocchio.visualize.meshcat_visualizer import applyScalingOnHomegeneousTran
 
 from .._checks import as_vector
 from ..errors import InvalidInput, ViewerError
-from ..params import JOINT_NAMES, REFERENCE, Params
+from ..params import JOINT_NAMES, Params
 from ..robot import Robot
 from .recorder import offline_visualizer
 
@@ -43,31 +43,22 @@ _TRIAD_COLOURS = (0xE02020, 0x20B020, 0x2040E0)
 
 
 def tree_configuration(q: Any, params: Params | None = None) -> Array:
-    """Full-tree configuration (11,) of the whole machine from the serial ``q`` (5,).
+    """Full-tree configuration (11,) of the whole machine from the serial ``q`` (5,), loops closed.
 
-    Joint order X1, beta1, s1, X2, beta2, s2, phi1..phi5 (m, rad). Uses
-    ``hybrid5dof.closed_loop.tree_configuration`` when that module exists, else the
-    closed-form loop geometry of SPEC §4: X_i = φ1 ∓ (L3/2) tan φ2, beta_i = −φ2,
-    s_i = L3 / (2 cos φ2).
+    Joint order X1, beta1, s1, X2, beta2, s2, phi1..phi5 (m, rad), computed by
+    :func:`hybrid5dof.loop_kinematics.tree_configuration` without the joint-limit check
+    (the viewer must also show infeasible motions, e.g. the report's Lissajous path).
 
     Raises:
         InvalidInput: ``q`` is not a finite 5-vector, or |φ2| is within 1e-6 rad of 90°
             (the rod is parallel to the screws: the loop cannot close).
     """
-    try:
-        from ..closed_loop import tree_configuration as closed_loop_tree_configuration  # type: ignore[attr-defined]
-    except ImportError:
-        closed_loop_tree_configuration = None
-    if closed_loop_tree_configuration is not None:
-        return np.asarray(closed_loop_tree_configuration(q, params), dtype=float)
-    p = REFERENCE if params is None else params
+    from ..loop_kinematics import tree_configuration as closed_tree_configuration
+
     q = as_vector(q, 5, "q")
-    cos_phi2 = np.cos(q[1])
-    if abs(cos_phi2) < 1e-6:
+    if abs(np.cos(q[1])) < 1e-6:
         raise InvalidInput(f"phi2 = {q[1]!r} rad puts the swing rod parallel to the screws; need |phi2| < pi/2")
-    offset = 0.5 * p.L3 * np.tan(q[1])
-    half_rod = 0.5 * p.L3 / cos_phi2
-    return np.concatenate([[q[0] - offset, -q[1], half_rod, q[0] + offset, -q[1], half_rod], q])
+    return np.asarray(closed_tree_configuration(q, params, check_limits=False), dtype=float)
 
 
 def _box_corners(lower: Array, upper: Array) -> Array:
