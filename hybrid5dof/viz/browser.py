@@ -23,9 +23,12 @@ _CANDIDATES = ("/usr/bin/chromium", "chromium", "chromium-browser", "google-chro
 
 
 def find_chromium() -> str | None:
-    """Path of a Chromium/Chrome executable (``$HYBRID5DOF_CHROMIUM`` first), or ``None``."""
+    """Path of a Chromium/Chrome executable, or ``None``.
+
+    ``$HYBRID5DOF_CHROMIUM``, when set, is the only candidate (so a wrong value is noticed).
+    """
     override = os.environ.get(CHROMIUM_ENV)
-    for candidate in ((override,) if override else ()) + _CANDIDATES:
+    for candidate in (override,) if override else _CANDIDATES:
         found = shutil.which(candidate)
         if found:
             return found
