@@ -4,7 +4,7 @@
   its parallel pair closed by :func:`tree_configuration`).
 * :func:`export_html` / :func:`export_scene_html` — standalone, offline HTML pages of a
   History (with play controls, tool paths and an effort panel) or of a still configuration.
-* :class:`LiveViewer`, :func:`start_server`, :func:`connect` — a live meshcat server (``hybrid5dof view``).
+* ``hybrid5dof.viz.live``: ``LiveViewer``, ``start_server``, ``connect`` — a live meshcat server (``hybrid5dof view``).
 * :func:`screenshot` — PNG of an exported page in headless Chromium.
 """
 
