@@ -36,6 +36,18 @@ REFERENCE_FRAMES = {
 
 Array = NDArray[np.float64]
 
+# Frames that share a name (a link and the joint of the same name) resolve in this order.
+_FRAME_PREFERENCE = (pin.FrameType.OP_FRAME, pin.FrameType.BODY, pin.FrameType.FIXED_JOINT, pin.FrameType.JOINT)
+
+
+def _find_frame(model: pin.Model, name: str) -> int | None:
+    matches = [i for i, frame in enumerate(model.frames) if frame.name == name]
+    if not matches:
+        return None
+    return min(matches, key=lambda i: _FRAME_PREFERENCE.index(model.frames[i].type)
+               if model.frames[i].type in _FRAME_PREFERENCE else len(_FRAME_PREFERENCE))
+
+
 class Robot:
     """A fixed-base robot: a Pinocchio model, its data, geometry and a tool frame.
 
@@ -61,13 +73,14 @@ class Robot:
         params: Params | None = None,
         name: str | None = None,
     ) -> None:
-        if not model.existFrame(tool_frame):
+        tool_frame_id = _find_frame(model, tool_frame)
+        if tool_frame_id is None:
             frames = sorted({f.name for f in model.frames})
             raise ModelError(f"tool frame {tool_frame!r} is not in the model; frames are {frames}")
         self.model = model
         self.data = model.createData()
         self.tool_frame = tool_frame
-        self.tool_frame_id = model.getFrameId(tool_frame)
+        self.tool_frame_id = tool_frame_id
         self.visual_model = visual_model
         self.collision_model = collision_model
         self.params = params
@@ -121,10 +134,11 @@ class Robot:
 
     def frame_id(self, frame: str) -> int:
         """Index of frame ``frame``; unknown names raise :class:`InvalidInput` listing the valid ones."""
-        if not self.model.existFrame(frame):
+        frame_index = _find_frame(self.model, frame)
+        if frame_index is None:
             frames = sorted({f.name for f in self.model.frames})
             raise InvalidInput(f"unknown frame {frame!r}; valid frames: {frames}")
-        return int(self.model.getFrameId(frame))
+        return frame_index
 
     # -- kinematics ---------------------------------------------------------------------
     def frame_placement(self, frame: str, q: Any) -> pin.SE3:
@@ -315,7 +329,8 @@ def load(params: Params | None = None) -> Robot:
         check_inertia(f"link {link_index}", *p.link(link_index))
     full, visual, collision, _ = build_full_model(p)
     locked = [full.getJointId(name) for name in PARALLEL_JOINTS]
-    model, (visual, collision) = pin.buildReducedModel(full, [visual, collision], locked, _serial_reference_locks(full, p))
+    q_locked = _serial_reference_locks(full, p)
+    model, (visual, collision) = pin.buildReducedModel(full, [visual, collision], locked, q_locked)
     if tuple(model.names)[1:] != JOINT_NAMES:
         raise ModelError(f"expected serial joints {JOINT_NAMES}, got {tuple(model.names)[1:]}")
     model.name = "hybrid5dof"
