@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 
 from . import loop_kinematics as lk
 from ._checks import as_vector
+from .dynamics import fast_vector
 from .errors import InvalidInput, JointLimitViolation
 from .loop_dynamics import LOOP_FRAMES, LoopModel, build_loop_model, constraint_jacobian, selection_matrix
 from .params import REFERENCE, Params
@@ -32,6 +33,9 @@ from .params import REFERENCE, Params
 __all__ = ["ClosedLoopRobot", "ClosureResidual", "ConstraintForces", "LoopState", "load_closed_loop"]
 
 Array = NDArray[np.float64]
+_TREE_SHAPE, _SERIAL_SHAPE, _EFFORT_SHAPE = (11,), (5,), (5,)
+_ACTUATED = list(lk.ACTUATED_INDEX)
+_X1, _X2 = lk.TREE_JOINTS.index("X1"), lk.TREE_JOINTS.index("X2")
 
 
 class ClosureResidual(NamedTuple):
@@ -113,12 +117,11 @@ class ClosedLoopRobot:
 
     # -- checks --------------------------------------------------------------------------
     def _check_tree(self, q_tree: Any, check_limits: bool) -> Array:
-        q = as_vector(q_tree, 11, "q_tree")
+        q = fast_vector(q_tree, _TREE_SHAPE, "q_tree")
         if check_limits:
             lk.check_serial_limits(q[None, 6:], self.params)
             x_min, x_max = self.params.screw_stroke
-            for name in ("X1", "X2"):
-                x = float(q[lk.TREE_JOINTS.index(name)])
+            for name, x in (("X1", float(q[_X1])), ("X2", float(q[_X2]))):
                 if not x_min <= x <= x_max:
                     raise JointLimitViolation(
                         f"{name} = {x!r} m is outside the screw stroke [{x_min:.6g}, {x_max:.6g}] m; "
@@ -214,18 +217,29 @@ class ClosedLoopRobot:
             v_tree: tree velocity (11,).
             efforts: ``[F1, F2, τ3, τ4, τ5]`` (N, N, N, N·m, N·m).
             check_limits: refuse states outside the joint limits or screw strokes.
+
+        Raises:
+            InvalidInput: wrong shape, NaN or inf in an argument.
+            JointLimitViolation: out of range (unless ``check_limits=False``).
+            SimulationDiverged: the constrained solver returned a non-finite acceleration
+                (the message names the state).
         """
         q = self._check_tree(q_tree, check_limits)
-        v = as_vector(v_tree, 11, "v_tree")
-        tau = self.B @ as_vector(efforts, 5, "efforts")
-        a, forces = self._loop.forward_dynamics(q, v, tau)
-        if not np.all(np.isfinite(a)):
-            raise InvalidInput(f"constrained dynamics produced non-finite accelerations at q_tree={q.tolist()}")
-        return a, forces
+        v = fast_vector(v_tree, _TREE_SHAPE, "v_tree")
+        tau = np.zeros(11)
+        tau[_ACTUATED] = fast_vector(efforts, _EFFORT_SHAPE, "efforts")  # B · efforts without the matmul
+        return self._loop.forward_dynamics(q, v, tau)
 
     def forward_dynamics(self, q_tree: Any, v_tree: Any, efforts: Any, *, check_limits: bool = True) -> Array:
-        """Constrained tree accelerations ``a_tree`` (11,) for actuator efforts (5,)."""
-        return self.constrained_dynamics(q_tree, v_tree, efforts, check_limits=check_limits)[0]
+        """Constrained tree accelerations ``a_tree`` (11,) for actuator efforts (5,).
+
+        Same arguments and errors as :meth:`constrained_dynamics`, without copying λ out.
+        """
+        q = self._check_tree(q_tree, check_limits)
+        v = fast_vector(v_tree, _TREE_SHAPE, "v_tree")
+        tau = np.zeros(11)
+        tau[_ACTUATED] = fast_vector(efforts, _EFFORT_SHAPE, "efforts")
+        return self._loop.accelerations(q, v, tau)
 
     def tree_inverse_dynamics(self, q: Any, v: Any, a: Any, *, check_limits: bool = True) -> Array:
         """RNEA efforts of every tree joint (11,) at the loop-consistent motion of serial ``q, v, a``."""
@@ -277,7 +291,7 @@ def load_closed_loop(
     accuracy: float = 1e-12,
     mu: float = 1e-5,
     max_iter: int = 5,
-    refinements: int = 1,
+    refinements: int | None = None,
 ) -> ClosedLoopRobot:
     """Build the closed-loop model of the whole machine.
 
@@ -287,7 +301,8 @@ def load_closed_loop(
         accuracy: proximal-solver accuracy (> 0).
         mu: proximal regularisation (> 0, required: the 6D closures of a planar loop are redundant).
         max_iter: proximal iterations (≥ 1).
-        refinements: fictitious-slide-inertia refinements per forward-dynamics call (≥ 0).
+        refinements: fictitious-inertia refinements per forward-dynamics call (≥ 0); ``None``
+            picks 1 or 3 from the massless joints (see :mod:`hybrid5dof.loop_dynamics`).
 
     Raises:
         InvalidInput: a bad ``params`` type or solver setting.
@@ -305,9 +320,10 @@ def load_closed_loop(
         raise InvalidInput(f"mu must be > 0 (redundant 6D closures of a planar loop), got {mu!r}")
     if int(max_iter) != max_iter or max_iter < 1:
         raise InvalidInput(f"max_iter must be an integer ≥ 1, got {max_iter!r}")
-    if int(refinements) != refinements or refinements < 0:
-        raise InvalidInput(f"refinements must be an integer ≥ 0, got {refinements!r}")
+    if refinements is not None and (int(refinements) != refinements or refinements < 0):
+        raise InvalidInput(f"refinements must be None or an integer ≥ 0, got {refinements!r}")
     loop = build_loop_model(
-        p, kp=kp, kd=kd, accuracy=float(accuracy), mu=float(mu), max_iter=int(max_iter), refinements=int(refinements)
+        p, kp=kp, kd=kd, accuracy=float(accuracy), mu=float(mu), max_iter=int(max_iter),
+        refinements=None if refinements is None else int(refinements),
     )
     return ClosedLoopRobot(loop, p)

@@ -10,8 +10,9 @@ from conftest import any_v, in_limit_q
 from hypothesis import given, settings
 
 import hybrid5dof
-from hybrid5dof import InvalidInput, InvalidParameters, JointLimitViolation
+from hybrid5dof import InvalidInput, InvalidParameters, JointLimitViolation, SimulationDiverged
 from hybrid5dof.closed_loop import load_closed_loop
+from hybrid5dof.loop_kinematics import TREE_JOINTS
 from hybrid5dof.params import REFERENCE
 
 ACTUATED = [0, 3, 8, 9, 10]  # X1, X2, phi3, phi4, phi5 in the tree order
@@ -100,6 +101,51 @@ def test_forward_then_inverse_dynamics_round_trip(loop, q, v, a):
     np.testing.assert_allclose(solved.wrenches[planar], wrenches[planar], rtol=0,
                                atol=1e-6 * max(1.0, np.abs(wrenches).max()))
     assert np.abs(wrenches[[2, 3, 4, 8, 9, 10]]).max() < 1e-5 * max(1.0, np.abs(wrenches).max())
+
+
+def test_only_the_massless_joints_are_regularised(loop, loop_massless):
+    """Reference masses: only the sliders carry no mass; nut_block_mass = 0: the whole of both legs."""
+    fictitious = dict(zip(TREE_JOINTS, loop._loop.regularisation, strict=True))
+    assert {name for name, eps in fictitious.items() if eps} == {"s1", "s2"}
+    assert fictitious["s1"] == 1e-6 and loop._loop.refinements == 1
+    fictitious = dict(zip(TREE_JOINTS, loop_massless._loop.regularisation, strict=True))
+    assert {name for name, eps in fictitious.items() if eps} == {"X1", "beta1", "s1", "X2", "beta2", "s2"}
+    assert loop_massless._loop.refinements == 3
+    # the physical model (RNEA, energies) keeps no fictitious inertia
+    np.testing.assert_array_equal(loop_massless.model.armature, np.zeros(11))
+
+
+@given(q=in_limit_q(), v=any_v(), a=any_v())
+@settings(max_examples=40)
+def test_massless_nuts_forward_dynamics_inverts_inverse_dynamics(loop_massless, q, v, a):
+    """nut_block_mass = 0 (six massless joints): forward ∘ inverse = identity to ~1e-10, both ways."""
+    q = _clip(q)
+    q_tree, v_tree, a_tree = loop_massless.tree_state(q, v, a)
+    efforts = loop_massless.inverse_dynamics(q, v, a)
+    a_back = loop_massless.forward_dynamics(q_tree, v_tree, efforts)
+    assert np.all(np.isfinite(a_back))
+    np.testing.assert_allclose(a_back, a_tree, rtol=0, atol=1e-10 * max(1.0, np.abs(a_tree).max()))
+    forces = np.array([300.0, -200.0, 50.0, 3.0, -2.0]) * (1 + v[0])
+    a_fd = loop_massless.forward_dynamics(q_tree, v_tree, forces)
+    np.testing.assert_allclose(loop_massless.inverse_dynamics(q, v, a_fd[6:]), forces, rtol=0, atol=1e-7)
+
+
+@pytest.mark.parametrize("q", [[0.5, 0.0, 0.6, 0.0, 0.0], [0.9, 0.4, 0.3, 1.0, -0.7]])
+def test_massless_nuts_unpowered_machine_falls_freely_by_hand(loop_massless, q):
+    """Efforts 0, at rest, massless legs: the screws hold nothing, φ1 (−y0) and φ2 (about z0) are
+    horizontal/vertical-axis motions gravity cannot drive, and the ram (moving along −z0) falls
+    freely; in the falling ram the wrist feels no gravity. So a_tree = g·e(φ3) exactly."""
+    q_tree = loop_massless.tree_configuration(q)
+    a = loop_massless.forward_dynamics(q_tree, np.zeros(11), np.zeros(5))
+    expected = np.zeros(11)
+    expected[TREE_JOINTS.index("phi3")] = REFERENCE.gravity
+    np.testing.assert_allclose(a, expected, rtol=0, atol=1e-10)
+
+
+def test_non_finite_solver_output_raises_naming_the_state(loop):
+    q_tree = loop.tree_configuration([0.5, 0.2, 0.6, 0.0, 0.0])
+    with pytest.raises(SimulationDiverged, match=r"non-finite accelerations .* at q_tree=\[0\.457.*v_tree=\[1e\+160"):
+        loop.forward_dynamics(q_tree, np.full(11, 1e160), np.zeros(5))  # the bias forces overflow
 
 
 def test_closure_wrenches_by_hand_statics(loop_massless):
@@ -202,7 +248,7 @@ def test_invalid_parameters_and_settings_are_refused():
         load_closed_loop(baumgarte=(-1.0, 2.0))
     with pytest.raises(InvalidInput, match=r"max_iter must be an integer ≥ 1, got 0"):
         load_closed_loop(max_iter=0)
-    with pytest.raises(InvalidInput, match=r"refinements must be an integer ≥ 0, got -1"):
+    with pytest.raises(InvalidInput, match=r"refinements must be None or an integer ≥ 0, got -1"):
         load_closed_loop(refinements=-1)
 
 
