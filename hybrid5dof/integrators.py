@@ -3,26 +3,61 @@
 The state integrated is ``y = [y_mech, x]``: the plant's mechanical state (serial ``[q, v]``, or
 the whole machine's tree ``[q_tree, v_tree]``) followed by the controller's internal state ``x``.
 Everything is preallocated; Pinocchio is called directly on the arrays; no object is created
-per step apart from what the controller itself returns.
+per step apart from what the controller and Pinocchio return.
+
+The control law is a :data:`hybrid5dof.control.base.Law` ``law(t, i, q, v, qv, x)`` over
+reference arrays indexed by ``i`` (see :func:`controller_law`): the controller's unchecked
+fast path when it has one (the simulator checked every shape once before the run), else its
+checked ``output`` on per-sample reference objects. A serial plant under continuous control
+runs :func:`integrate`'s lean loop, which checks for divergence on the recorded states every
+:data:`CHECK_EVERY` steps instead of every step (same error, same time and component).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
+from contextlib import nullcontext
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from .control.base import Law, simulation_law
 from .errors import InvalidInput, SimulationDiverged
 
-__all__ = ["ClosedLoopPlant", "Recorder", "SerialPlant", "integrate"]
+__all__ = ["CHECK_EVERY", "ClosedLoopPlant", "Recorder", "SerialPlant", "controller_law", "integrate"]
 
 Array = NDArray[np.float64]
 Disturbance = Callable[[float, Array, Array], Any]
 
 INTEGRATORS = ("rk4", "semi-implicit-euler")
+
+#: Steps between two divergence checks of the lean serial loop (every step with a disturbance,
+#: which is user code that must not see a diverged state).
+CHECK_EVERY = 16
+
+
+def controller_law(controller: Any, q_ref: Array, qd_ref: Array, qdd_ref: Array,
+                   make_sample: Callable[[Array, Array, Array], Any]) -> tuple[Law, bool]:
+    """The control law over reference rows, and whether it is the unchecked fast path.
+
+    Args:
+        controller: a :class:`hybrid5dof.control.Controller` or any object with ``output``.
+        q_ref, qd_ref, qdd_ref: reference rows, finite float64 arrays (M, nv).
+        make_sample: ``make_sample(q, qd, qdd)`` builds the reference object ``output`` receives
+            (used only without a fast path).
+    """
+    law = simulation_law(controller, q_ref, qd_ref, qdd_ref)
+    if law is not None:
+        return law, True
+    samples = [make_sample(q, qd, qdd) for q, qd, qdd in zip(q_ref, qd_ref, qdd_ref, strict=True)]
+    output = controller.output
+
+    def checked_law(t: float, i: int, q: Array, v: Array, qv: Array, x: Array) -> tuple[Array, Array]:
+        return output(t, q, v, samples[i], x)
+
+    return checked_law, False
 
 
 class SerialPlant:
@@ -128,11 +163,15 @@ class ClosedLoopPlant(SerialPlant):
 
 
 class Recorder:
-    """Preallocated arrays filled by :func:`integrate`: q, v, q̈, τ at each of ``n + 1`` instants."""
+    """Preallocated arrays filled by :func:`integrate`: q, v, q̈, τ at each of ``n + 1`` instants.
+
+    ``states`` (n + 1, 2 nv) holds ``[q, v]`` rows; ``q`` and ``v`` are views of its halves.
+    """
 
     def __init__(self, n_samples: int, nv: int) -> None:
-        self.q = np.empty((n_samples, nv))
-        self.v = np.empty((n_samples, nv))
+        self.states = np.empty((n_samples, 2 * nv))
+        self.q = self.states[:, :nv]
+        self.v = self.states[:, nv:]
         self.qdd = np.empty((n_samples, nv))
         self.tau = np.empty((n_samples, nv))
 
@@ -150,10 +189,22 @@ def _diverged(plant: SerialPlant, y: Array, t: float, threshold: float) -> Simul
     )
 
 
+def _first_divergence(plant: SerialPlant, states: Array, first: int, last: int, dt: float,
+                      threshold: float) -> SimulationDiverged | None:
+    """The error for the first recorded state row in ``first..last`` that diverged, else None."""
+    rows = states[first : last + 1]
+    if rows.size == 0 or np.max(np.abs(rows)) <= threshold:  # NaN fails the comparison
+        return None
+    for row in range(first, last + 1):
+        error = _diverged(plant, states[row], row * dt, threshold)
+        if error is not None:
+            return error
+    return None  # pragma: no cover - the block test and the row tests agree
+
+
 def integrate(
     plant: SerialPlant,
-    controller: Any,
-    references: Sequence[Any],
+    law: Law,
     y0: Array,
     dt: float,
     n_steps: int,
@@ -168,9 +219,9 @@ def integrate(
 
     Args:
         plant: the plant (:class:`SerialPlant` or :class:`ClosedLoopPlant`).
-        controller: object with ``output(t, q, v, reference, x) -> (tau, x_dot)``.
-        references: reference samples; index ``2k`` (RK4) or ``k`` (Euler) is time ``k·dt``, RK4's
-            odd indices are the half steps.
+        law: the control law ``law(t, i, q, v, qv, x) -> (tau, x_dot)`` (:func:`controller_law`);
+            reference row ``i = 2k`` (RK4) or ``k`` (Euler) is time ``k·dt``, RK4's odd rows are
+            the half steps.
         y0: initial state ``[y_mech, x]``.
         dt: step [s].
         n_steps: number of steps.
@@ -187,7 +238,99 @@ def integrate(
     """
     if method not in INTEGRATORS:
         raise InvalidInput(f"integrator must be one of {list(INTEGRATORS)}, got {method!r}")
-    rk4 = method == "rk4"
+    if type(plant) is SerialPlant and hold_every == 0:
+        return _integrate_serial(plant, law, y0, dt, n_steps, method == "rk4", threshold, record, on_progress)
+    return _integrate_general(plant, law, y0, dt, n_steps, method == "rk4", hold_every, threshold, record,
+                              on_progress)
+
+
+def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_steps: int, rk4: bool,
+                      threshold: float, record: Recorder, on_progress: Callable[[int], None] | None) -> Array:
+    """The lean loop: serial plant, continuous control; views and buffers made once."""
+    n, ms = plant.n, plant.size
+    y = np.array(y0, dtype=float)
+    work = np.empty_like(y)
+    ks = [np.zeros_like(y) for _ in range(4)]
+    k1, k2, k3, k4 = ks
+
+    def views(a: Array) -> tuple[Array, Array, Array, Array]:
+        return a[:n], a[n:ms], a[:ms], a[ms:]
+
+    yq, yv, ymech, yx = views(y)
+    wq, wv, wmech, wx = views(work)
+    kq, kv, _, kx = zip(*(views(k) for k in ks), strict=True)
+    scratch = np.empty(n)
+    states, accels, taus = record.states, record.qdd, record.tau
+    model, data, aba = plant.model, plant.data, pin.aba
+    effort = None if plant.plain else plant.applied_effort
+    has_states = y.size > ms
+    every = 1 if plant.disturbance is not None else CHECK_EVERY
+    half, sixth = 0.5 * dt, dt / 6.0
+    checked = 0  # state rows 1..checked are known not to have diverged
+    k, t = 0, 0.0
+    # Diverged states run through numpy for < CHECK_EVERY steps before the check: no warnings then.
+    quiet = np.errstate(over="ignore", invalid="ignore") if every > 1 else nullcontext()
+    try:
+        with quiet:
+            for k in range(n_steps + 1):
+                t = k * dt
+                i = 2 * k if rk4 else k
+                tau, x_dot = law(t, i, yq, yv, ymech, yx)
+                acc = aba(model, data, yq, yv, tau if effort is None else effort(t, yq, yv, tau))
+                states[k] = ymech
+                taus[k] = tau
+                accels[k] = acc
+                if k - checked >= every or k == n_steps:
+                    error = _first_divergence(plant, states, checked + 1, k, dt, threshold)
+                    if error is not None:
+                        raise error
+                    checked = k
+                if k == n_steps:
+                    break
+                if not rk4:  # semi-implicit (symplectic) Euler: v (and x) first, then q with the new v
+                    acc *= dt
+                    yv += acc
+                    if has_states:
+                        yx += dt * np.asarray(x_dot)
+                    np.multiply(yv, dt, out=scratch)
+                    yq += scratch
+                else:
+                    kq[0][:] = yv
+                    kv[0][:] = acc
+                    if has_states:
+                        kx[0][:] = x_dot
+                    for stage, (step, offset) in enumerate(((half, 1), (half, 1), (dt, 2)), start=1):
+                        np.multiply(ks[stage - 1], step, out=work)
+                        work += y
+                        ts = t + step
+                        tau, x_dot = law(ts, i + offset, wq, wv, wmech, wx)
+                        kq[stage][:] = wv
+                        kv[stage][:] = aba(model, data, wq, wv, tau if effort is None else effort(ts, wq, wv, tau))
+                        if has_states:
+                            kx[stage][:] = x_dot
+                    k2 += k3
+                    k2 *= 2.0
+                    k1 += k2
+                    k1 += k4
+                    k1 *= sixth
+                    y += k1
+                if on_progress is not None and (k + 1) % 250 == 0:
+                    on_progress(k + 1)
+    except SimulationDiverged:
+        raise
+    except Exception as exc:  # e.g. a law's own check on a diverged state: report the divergence
+        # rows before k are recorded; y is the state at t = k·dt while step k is being taken
+        error = _first_divergence(plant, states, checked + 1, k - 1, dt, threshold) or _diverged(plant, y, t, threshold)
+        if error is not None:
+            raise error from exc
+        raise
+    return y
+
+
+def _integrate_general(plant: SerialPlant, law: Law, y0: Array, dt: float, n_steps: int, rk4: bool,
+                       hold_every: int, threshold: float, record: Recorder,
+                       on_progress: Callable[[int], None] | None) -> Array:
+    """Any plant, continuous or sampled control; divergence checked after every step."""
     stride = 2 if rk4 else 1
     ms = plant.size
     y = np.array(y0, dtype=float)
@@ -197,30 +340,29 @@ def integrate(
     held_x_next = y[ms:].copy()
     limit2 = threshold * threshold
     half, sixth = 0.5 * dt, dt / 6.0
-    output = controller.output
     rate = plant.rate
     measure = plant.measure
     sampled = hold_every > 0
     period = hold_every * dt
     has_states = y.size > ms
+    serial = type(plant) is SerialPlant
 
-    def stage(t: float, ref: Any, state: Array, out: Array, control: bool) -> Array:
+    def stage(t: float, i: int, state: Array, out: Array, control: bool) -> Array:
         mech = state[:ms]
         if control:
             q, v = measure(mech)
-            command, x_dot = output(t, q, v, ref, state[ms:])
-            tau[:] = command  # copied at once: the controller may hand out a buffer it reuses
+            command, x_dot = law(t, i, q, v, mech if serial else np.concatenate([q, v]), state[ms:])
+            tau[:] = command  # copied at once: the law may hand out a buffer it reuses
             if has_states:
                 out[ms:] = x_dot
         return rate(t, mech, tau, out[:ms])
 
     for k in range(n_steps + 1):
         t = k * dt
-        ref = references[stride * k]
         control = not sampled or k % hold_every == 0
         if sampled and control:
             y[ms:] = held_x_next
-        accel = stage(t, ref, y, k1, control)
+        accel = stage(t, stride * k, y, k1, control)
         if sampled:
             if control:
                 held_x_next = y[ms:] + period * k1[ms:]
@@ -233,13 +375,13 @@ def integrate(
         if rk4:
             np.multiply(k1, half, out=work)
             work += y
-            stage(t + half, references[2 * k + 1], work, k2, continuous)
+            stage(t + half, 2 * k + 1, work, k2, continuous)
             np.multiply(k2, half, out=work)
             work += y
-            stage(t + half, references[2 * k + 1], work, k3, continuous)
+            stage(t + half, 2 * k + 1, work, k3, continuous)
             np.multiply(k3, dt, out=work)
             work += y
-            stage(t + dt, references[2 * k + 2], work, k4, continuous)
+            stage(t + dt, 2 * k + 2, work, k4, continuous)
             if sampled:
                 k2[ms:] = k3[ms:] = k4[ms:] = 0.0
             k2 += k3

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from ._checks import as_finite_float
 from .errors import InfeasibleTrajectory, InvalidInput
 from .history import History, joint_units
-from .integrators import INTEGRATORS, ClosedLoopPlant, Recorder, SerialPlant, integrate
+from .integrators import INTEGRATORS, ClosedLoopPlant, Recorder, SerialPlant, controller_law, integrate
 from .params import Params
 
 __all__ = ["INTEGRATORS", "mass_perturbed", "simulate"]
@@ -80,17 +80,17 @@ def _check_feasible(robot: Any, trajectory: Any, dt: float, q_ref: Array, t: Arr
             )
 
 
-def _reference_samples(trajectory: Any, times: Array, nv: int) -> tuple[Any, list[Any]]:
-    """The batched reference at ``times`` and one per-time sample object for the controller."""
+def _reference_arrays(trajectory: Any, times: Array, nv: int) -> tuple[type, Array, Array, Array]:
+    """The reference at ``times``: its sample type and contiguous float64 q, qd, qdd (N, nv), all checked."""
     batch = trajectory.joint(times)
+    fields = []
     for field in ("q", "qd", "qdd"):
-        value = np.asarray(getattr(batch, field))
+        value = np.ascontiguousarray(getattr(batch, field), dtype=float)
         if value.shape != (times.size, nv) or not np.all(np.isfinite(value)):
             raise InvalidInput(f"trajectory.joint(t).{field} must be finite with shape ({times.size}, {nv}), "
                                f"got shape {value.shape}")
-    sample_type = type(batch)
-    samples = [sample_type(q, qd, qdd) for q, qd, qdd in zip(batch.q, batch.qd, batch.qdd, strict=True)]
-    return batch, samples
+        fields.append(value)
+    return type(batch), fields[0], fields[1], fields[2]
 
 
 def _tool_poses(robot: Any, q: Array) -> Array:
@@ -207,9 +207,9 @@ def simulate(
     rk4 = integrator == "rk4"
     stride = 2 if rk4 else 1
     ref_times: Array = np.arange(stride * n_steps + 1, dtype=float) * (dt / stride)
-    batch, samples = _reference_samples(trajectory, ref_times, robot.nv)
+    sample_type, q_rows, qd_rows, qdd_rows = _reference_arrays(trajectory, ref_times, robot.nv)
     t = ref_times[::stride].copy()
-    q_ref, qd_ref, qdd_ref = (np.array(np.asarray(getattr(batch, f))[::stride]) for f in ("q", "qd", "qdd"))
+    q_ref, qd_ref, qdd_ref = (rows[::stride].copy() for rows in (q_rows, qd_rows, qdd_rows))
     if not allow_limit_violations:
         _check_feasible(robot, trajectory, dt, q_ref, t)
 
@@ -218,11 +218,14 @@ def simulate(
     model = ClosedLoopPlant(plant, disturbance) if closed_loop else SerialPlant(plant, disturbance)
     controller.reset()
     n_states = int(getattr(controller, "n_states", 0))
-    x0 = np.asarray(controller.initial_state(q_start, v_start, samples[0]), dtype=float).reshape(-1)
+    start_sample = sample_type(q_rows[0], qd_rows[0], qdd_rows[0])
+    x0 = np.asarray(controller.initial_state(q_start, v_start, start_sample), dtype=float).reshape(-1)
     if x0.shape != (n_states,) or not np.all(np.isfinite(x0)):
         raise InvalidInput(f"controller.initial_state must return a finite ({n_states},) array, got {x0!r}")
     y0 = np.concatenate([model.initial_state(q_start, v_start), x0])
     record = Recorder(n_steps + 1, robot.nv)
+    # the controller's unchecked fast path when it has one: every shape was checked above
+    law, _ = controller_law(controller, q_rows, qd_rows, qdd_rows, sample_type)
 
     bar = None
     if progress:
@@ -238,7 +241,7 @@ def simulate(
 
     start = time.perf_counter()
     try:
-        integrate(model, controller, samples, y0, dt, n_steps, method=integrator, hold_every=hold,
+        integrate(model, law, y0, dt, n_steps, method=integrator, hold_every=hold,
                   threshold=threshold, record=record, on_progress=advance if bar is not None else None)
     finally:
         if bar is not None:
@@ -269,7 +272,8 @@ def _history(robot: Any, plant: Any, trajectory: Any, controller: Any, record: R
         **info,
     }
     return History(
-        t=t, q=record.q, qd=record.v, qdd=record.qdd, tau=record.tau, q_ref=q_ref, qd_ref=qd_ref,
-        qdd_ref=qdd_ref, tool_pose=_tool_poses(robot, record.q), tool_ref=tool_ref, X=screws, F=forces,
+        t=t, q=np.ascontiguousarray(record.q), qd=np.ascontiguousarray(record.v), qdd=record.qdd,
+        tau=record.tau, q_ref=q_ref, qd_ref=qd_ref, qdd_ref=qdd_ref, tool_pose=_tool_poses(robot, record.q),
+        tool_ref=tool_ref, X=screws, F=forces,
         joint_names=list(robot.joint_names), units=joint_units(robot.model), metadata=metadata,
     )

@@ -8,10 +8,19 @@ is therefore pure in ``(t, q, v, reference, x)`` and may be called at any sub-st
 ``reference`` is any object with attributes ``q``, ``qd``, ``qdd`` (each shape (nv,)), e.g.
 ``hybrid5dof.trajectory.JointSample``. Units follow the joints: m, m/s, m/s² for prismatic
 joints, rad, rad/s, rad/s² for revolute ones; efforts in N or N·m.
+
+Unchecked fast path (for the simulator's inner loop): :meth:`Controller.output` validates its
+inputs and then calls :meth:`Controller._output_unchecked`, the bare law on float64 arrays.
+:meth:`Controller._simulation_law` turns the law into a :data:`Law` over reference arrays
+precomputed once, ``law(t, i, q, v, qv, x)`` with ``i`` the row of the reference arrays; the
+simulator validates the shapes once before the run and calls it at every stage.
+:func:`simulation_law` returns that law only when it is consistent with the controller's
+``output`` (a subclass overriding ``output`` alone keeps the checked path).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any, Protocol
 
 import numpy as np
@@ -20,9 +29,23 @@ from numpy.typing import NDArray
 from ..dynamics import fast_vector
 from ..errors import InvalidInput
 
-__all__ = ["Controller", "ReferenceLike", "as_gain", "check_reference", "model_friction", "plain_gain"]
+__all__ = [
+    "Controller",
+    "Law",
+    "ReferenceLike",
+    "as_gain",
+    "check_reference",
+    "model_friction",
+    "plain_gain",
+    "simulation_law",
+]
 
 Array = NDArray[np.float64]
+
+#: ``law(t, i, q, v, qv, x) -> (tau, x_dot)``: the control law at time ``t`` [s] on reference row
+#: ``i``, measured ``q``, ``v`` (nv,), their concatenation ``qv`` (2 nv,) and the state ``x``; no
+#: input checks; ``tau`` may be a buffer the law reuses at its next call.
+Law = Callable[[float, int, Array, Array, Array, Array], tuple[Array, Array]]
 
 
 class ReferenceLike(Protocol):
@@ -122,6 +145,28 @@ class Controller:
         """
         raise NotImplementedError
 
+    def _output_unchecked(
+        self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
+    ) -> tuple[Array, Array]:
+        """:meth:`output` without input checks: float64 arrays of the right shapes, all finite.
+
+        Subclasses implement it and make :meth:`output` = checks + this, so both give the same bits.
+        """
+        raise NotImplementedError
+
+    def _simulation_law(self, q_ref: Array, qd_ref: Array, qdd_ref: Array) -> Law:
+        """The unchecked law over reference arrays (M, nv), row ``i`` at each call.
+
+        Subclasses may override it to precompute from the whole reference (same results as
+        :meth:`_output_unchecked`); this default indexes the rows and calls it.
+        """
+        unchecked = self._output_unchecked
+
+        def law(t: float, i: int, q: Array, v: Array, qv: Array, x: Array) -> tuple[Array, Array]:
+            return unchecked(t, q, v, q_ref[i], qd_ref[i], qdd_ref[i], x)
+
+        return law
+
     def describe(self) -> dict[str, Any]:
         """The controller's name and gains as plain Python values (for logs and reports)."""
         return {"name": self.name}
@@ -139,6 +184,37 @@ class Controller:
     def __repr__(self) -> str:
         gains = ", ".join(f"{k}={v}" for k, v in self.describe().items() if k != "name")
         return f"{type(self).__name__}({gains})"
+
+
+def _defining_class(cls: type, attribute: str) -> int:
+    """Position in ``cls.__mro__`` of the first class defining ``attribute`` (len(mro) if none)."""
+    for position, klass in enumerate(cls.__mro__):
+        if attribute in vars(klass):
+            return position
+    return len(cls.__mro__)
+
+
+def simulation_law(controller: Any, q_ref: Array, qd_ref: Array, qdd_ref: Array) -> Law | None:
+    """The controller's unchecked :data:`Law` over the reference arrays, or ``None`` if it has none.
+
+    ``None`` for duck-typed controllers, and whenever the unchecked path could differ from
+    ``output``: the class that provides ``output`` must also provide (or inherit from a subclass)
+    ``_output_unchecked``; a specialised ``_simulation_law`` is used only if it is defined at or
+    below the class that provides ``_output_unchecked``.
+
+    Args:
+        controller: any controller.
+        q_ref, qd_ref, qdd_ref: reference rows, float64 arrays (M, nv), finite (checked by the caller).
+    """
+    if not isinstance(controller, Controller):
+        return None
+    cls = type(controller)
+    unchecked_at = _defining_class(cls, "_output_unchecked")
+    if unchecked_at > _defining_class(cls, "output") or cls.__mro__[unchecked_at] is Controller:
+        return None
+    if _defining_class(cls, "_simulation_law") > unchecked_at:
+        return Controller._simulation_law(controller, q_ref, qd_ref, qdd_ref)
+    return controller._simulation_law(q_ref, qd_ref, qdd_ref)
 
 
 def plain_gain(gain: Array) -> float | list[float]:

@@ -15,14 +15,18 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
-from .base import Array, Controller, as_gain, check_reference, plain_gain
+from .base import Array, Controller, Law, as_gain, check_reference, plain_gain
 
 __all__ = ["ComputedTorque"]
 
 
 class ComputedTorque(Controller):
     """Computed-torque controller on the controller's own robot model.
+
+    The outer loop is evaluated as ``a = (q̈d + Kd q̇d + Kp qd) − (Kp q + Kd q̇)`` (the same
+    law, grouped so that the simulator can precompute the reference part once per run).
 
     Args:
         robot: the controller's model (a :class:`hybrid5dof.Robot`; it may differ from the plant).
@@ -44,15 +48,61 @@ class ComputedTorque(Controller):
 
     def commanded_acceleration(self, q: Array, v: Array, reference: Any) -> Array:
         """The outer-loop acceleration ``a`` [m/s² or rad/s²], shape (nv,)."""
-        qd, qdd_v, qdd_a = check_reference(reference, self.nv)
-        return qdd_a + self.kd * (qdd_v - v) + self.kp * (qd - q)
+        q, v = self.check_measurement(q, v)
+        qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
+        return self._acceleration(q, v, qd, qd_dot, qd_ddot)
+
+    def _acceleration(self, q: Array, v: Array, qd: Array, qd_dot: Array, qd_ddot: Array) -> Array:
+        # the grouping of _simulation_law, so that both give the same bits
+        return (qd_ddot + self.kd * qd_dot + self.kp * qd) - (self.kp * q + self.kd * v)
 
     def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
         """Efforts ``τ = M a + C q̇ + g + τ_f(q̇)`` (one RNEA pass; ``τ_f`` is the model's friction)."""
         q, v = self.check_measurement(q, v)
-        a = self.commanded_acceleration(q, v, reference)
-        tau = self.robot.inverse_dynamics(q, v, a)
-        return tau, np.zeros(0)
+        qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
+        return self._output_unchecked(t, q, v, qd, qd_dot, qd_ddot, x)
+
+    def _output_unchecked(
+        self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
+    ) -> tuple[Array, Array]:
+        a = self._acceleration(q, v, q_ref, qd_ref, qdd_ref)
+        return self.robot.inverse_dynamics(q, v, a), np.zeros(0)
+
+    def _simulation_law(self, q_ref: Array, qd_ref: Array, qdd_ref: Array) -> Law:
+        """One RNEA on the controller's own ``Data`` per call; the reference part precomputed.
+
+        Bit-identical to :meth:`output`: the same elementwise operations in the same order.
+        Robots whose ``inverse_dynamics`` is not :class:`hybrid5dof.Robot`'s go through it.
+        """
+        from ..robot import Robot
+
+        reference_part = qdd_ref + self.kd * qd_ref + self.kp * q_ref  # (M, nv), the rows of output's
+        gains = np.concatenate([self.kp, self.kd])
+        weighted = np.empty(2 * self.nv)
+        weighted_q, weighted_v = weighted[: self.nv], weighted[self.nv :]
+        feedback, accel = np.empty(self.nv), np.empty(self.nv)
+        empty = np.zeros(0)
+        robot = self.robot
+        direct = isinstance(robot, Robot) and type(robot).inverse_dynamics is Robot.inverse_dynamics
+        model = robot.model if direct else None
+        data = robot.model.createData() if direct else None  # own Data: the plant and robot.data stay untouched
+        friction = robot.friction if direct else None
+        friction_torque = None if friction is None or friction.is_zero else friction.torque
+        inverse_dynamics = robot.inverse_dynamics
+        multiply, add, subtract, rnea = np.multiply, np.add, np.subtract, pin.rnea
+
+        def law(t: float, i: int, q: Array, v: Array, qv: Array, x: Array) -> tuple[Array, Array]:
+            multiply(gains, qv, out=weighted)  # [Kp q, Kd v]
+            add(weighted_q, weighted_v, out=feedback)
+            a = subtract(reference_part[i], feedback, out=accel)
+            if model is None:
+                return inverse_dynamics(q, v, a), empty
+            tau = rnea(model, data, q, v, a)
+            if friction_torque is not None:
+                tau += friction_torque(v)
+            return tau, empty
+
+        return law
 
     def describe(self) -> dict[str, Any]:
         """Name and gains."""

@@ -135,6 +135,9 @@ class IndependentJointPID(Controller):
 
     def _voltage_and_derivatives(self, q: Array, reference: Any, x: Array) -> tuple[Array, Array, Array, Array]:
         qd, _, _ = check_reference(reference, self.nv)
+        return self._voltage_terms(q, qd, x)
+
+    def _voltage_terms(self, q: Array, qd: Array, x: Array) -> tuple[Array, Array, Array, Array]:
         x_i, x_d, _, r_f = self._split(x)
         target = self.gear * qd
         error = (target if r_f is None else r_f) - self.gear * q
@@ -147,7 +150,13 @@ class IndependentJointPID(Controller):
         """Joint efforts ``G Km i`` [N or N·m] and the state derivative, shapes (nv,), (n_states,)."""
         q, v = self.check_measurement(q, v)
         x = self.check_state(x)
-        voltage, error, xd_dot, r_dot = self._voltage_and_derivatives(q, reference, x)
+        qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
+        return self._output_unchecked(t, q, v, qd, qd_dot, qd_ddot, x)
+
+    def _output_unchecked(
+        self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
+    ) -> tuple[Array, Array]:
+        voltage, error, xd_dot, r_dot = self._voltage_terms(q, q_ref, x)
         current = self._split(x)[2]
         m = self.motor
         i_dot = (voltage - m.Ra * current - m.Kb * self.gear * v) / m.La

@@ -43,8 +43,13 @@ class PDGravity(Controller):
     def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
         """Efforts ``Kp e + Kd ė + g(q)``, shape (nv,)."""
         q, v = self.check_measurement(q, v)
-        qd, qd_dot, _ = check_reference(reference, self.nv)
-        tau = self.kp * (qd - q) + self.kd * (qd_dot - v) + self.robot.gravity(q)
+        qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
+        return self._output_unchecked(t, q, v, qd, qd_dot, qd_ddot, x)
+
+    def _output_unchecked(
+        self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
+    ) -> tuple[Array, Array]:
+        tau = self.kp * (q_ref - q) + self.kd * (qd_ref - v) + self.robot.gravity(q)
         return tau, np.zeros(0)
 
     def describe(self) -> dict[str, Any]:
