@@ -2,11 +2,13 @@
 
 Prints, from one run:
 * RK4 (target ≥ 25× real time) and semi-implicit Euler (target ≥ 100×) with the toolkit's
-  ComputedTorque, and with a lean computed torque written here on raw Pinocchio calls (to
-  separate the simulator's own overhead from the controller's input checks);
+  ComputedTorque (the simulator's unchecked fast path), and with a duck-typed computed torque
+  written here on raw Pinocchio calls (the checked path every user controller without
+  ``_output_unchecked`` takes: one reference object per stage, no shortcut);
 * each against the time of the same number of bare Pinocchio calls (crba + nonLinearEffects for
   the control law and aba for the plant, once per stage; also rnea + aba, which is what the
-  controllers actually call);
+  computed torque and the plant actually call), timed in alternation with the simulations and
+  keeping the best of ``REPEATS`` so that a busy machine perturbs both alike;
 * the sampled-mode (zero-order hold) tracking error at 1 kHz, 500 Hz and 250 Hz.
 
 Figures are provisional on a shared machine.
@@ -23,12 +25,14 @@ import hybrid5dof
 from hybrid5dof import control, trajectory
 from hybrid5dof.simulation import simulate
 
+REPEATS = 3
 
-class LeanComputedTorque:
+
+class DuckComputedTorque:
     """Computed torque straight on Pinocchio: τ = RNEA(q, v, a) = M a + C v + g, no input checks."""
 
     n_states = 0
-    name = "lean computed torque"
+    name = "duck-typed CT"
 
     def __init__(self, robot: hybrid5dof.Robot, kp: float = 25.0, kd: float = 10.0) -> None:
         self.model, self.data = robot.model, robot.model.createData()
@@ -70,20 +74,29 @@ def main() -> None:
     robot = hybrid5dof.load()
     saddle = trajectory.saddle()
     steps = round(saddle.duration / 1e-3)
-    print(f"saddle {saddle.duration:g} s at 1 kHz ({steps} steps), computed torque, continuous control")
-    print(f"{'integrator':>20} {'controller':>22} {'wall [s]':>9} {'× real time':>12} {'target':>7} "
-          f"{'÷ raw pin':>10} {'max |e|':>9}")
+    print(f"saddle {saddle.duration:g} s at 1 kHz ({steps} steps), computed torque, continuous control, "
+          f"best of {REPEATS}")
+    print(f"{'integrator':>20} {'controller':>17} {'wall [s]':>9} {'× real time':>12} {'target':>7} "
+          f"{'÷ crba+nle+aba':>15} {'÷ rnea+aba':>11} {'max |e|':>9}")
     for integrator, stages, target in (("rk4", 4, 25), ("semi-implicit-euler", 1, 100)):
-        raw = raw_pinocchio_time(robot, stages * steps + 1)
-        raw_rnea = raw_pinocchio_time(robot, stages * steps + 1, rnea=True)
-        for ctrl in (control.ComputedTorque(robot), LeanComputedTorque(robot)):
-            history = simulate(robot, saddle, ctrl, 1e-3, integrator=integrator)
-            wall = history.metadata["wall_time_s"]
-            speed = saddle.duration / wall
-            print(f"{integrator:>20} {ctrl.name:>22} {wall:9.3f} {speed:12.1f} {target:>6}× {wall / raw:10.1f} "
-                  f"{np.max(np.abs(history.error)):9.2e}")
-        print(f"{'':>20} {'bare crba+nle+aba':>22} {raw:9.3f} {saddle.duration / raw:12.1f}")
-        print(f"{'':>20} {'bare rnea+aba':>22} {raw_rnea:9.3f} {saddle.duration / raw_rnea:12.1f}")
+        calls = stages * steps + 1
+        controllers = (control.ComputedTorque(robot), DuckComputedTorque(robot))
+        walls = {c.name: np.inf for c in controllers}
+        raw = raw_rnea = np.inf
+        errors = {}
+        for _ in range(REPEATS):  # alternate simulations and bare calls
+            raw = min(raw, raw_pinocchio_time(robot, calls))
+            raw_rnea = min(raw_rnea, raw_pinocchio_time(robot, calls, rnea=True))
+            for ctrl in controllers:
+                history = simulate(robot, saddle, ctrl, 1e-3, integrator=integrator)
+                walls[ctrl.name] = min(walls[ctrl.name], history.metadata["wall_time_s"])
+                errors[ctrl.name] = float(np.max(np.abs(history.error)))
+        for ctrl in controllers:
+            wall = walls[ctrl.name]
+            print(f"{integrator:>20} {ctrl.name:>17} {wall:9.3f} {saddle.duration / wall:12.1f} {target:>6}× "
+                  f"{wall / raw:15.2f} {wall / raw_rnea:11.2f} {errors[ctrl.name]:9.2e}")
+        print(f"{'':>20} {'bare crba+nle+aba':>17} {raw:9.3f} {saddle.duration / raw:12.1f}")
+        print(f"{'':>20} {'bare rnea+aba':>17} {raw_rnea:9.3f} {saddle.duration / raw_rnea:12.1f}")
     print("\nsampled control (zero-order hold), RK4 at dt = 1 ms, computed torque:")
     for rate in (1000, 500, 250):
         history = simulate(robot, saddle, control.ComputedTorque(robot), 1e-3, control_period=1.0 / rate)

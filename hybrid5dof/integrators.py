@@ -299,15 +299,30 @@ def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_step
                     kv[0][:] = acc
                     if has_states:
                         kx[0][:] = x_dot
-                    for stage, (step, offset) in enumerate(((half, 1), (half, 1), (dt, 2)), start=1):
-                        np.multiply(ks[stage - 1], step, out=work)
-                        work += y
-                        ts = t + step
-                        tau, x_dot = law(ts, i + offset, wq, wv, wmech, wx)
-                        kq[stage][:] = wv
-                        kv[stage][:] = aba(model, data, wq, wv, tau if effort is None else effort(ts, wq, wv, tau))
-                        if has_states:
-                            kx[stage][:] = x_dot
+                    # stages 2-4 unrolled: the loop is per-stage overhead the budget cannot afford
+                    np.multiply(k1, half, out=work)
+                    work += y
+                    th = t + half
+                    tau, x_dot = law(th, i + 1, wq, wv, wmech, wx)
+                    kq[1][:] = wv
+                    kv[1][:] = aba(model, data, wq, wv, tau if effort is None else effort(th, wq, wv, tau))
+                    if has_states:
+                        kx[1][:] = x_dot
+                    np.multiply(k2, half, out=work)
+                    work += y
+                    tau, x_dot = law(th, i + 1, wq, wv, wmech, wx)
+                    kq[2][:] = wv
+                    kv[2][:] = aba(model, data, wq, wv, tau if effort is None else effort(th, wq, wv, tau))
+                    if has_states:
+                        kx[2][:] = x_dot
+                    np.multiply(k3, dt, out=work)
+                    work += y
+                    tn = t + dt
+                    tau, x_dot = law(tn, i + 2, wq, wv, wmech, wx)
+                    kq[3][:] = wv
+                    kv[3][:] = aba(model, data, wq, wv, tau if effort is None else effort(tn, wq, wv, tau))
+                    if has_states:
+                        kx[3][:] = x_dot
                     k2 += k3
                     k2 *= 2.0
                     k1 += k2
