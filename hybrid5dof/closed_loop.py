@@ -9,6 +9,8 @@ marker frames ``loop_i_nut_side`` and ``loop_i_rod_side``. The motors drive
   (see :mod:`hybrid5dof.loop_dynamics` for the massless-slide treatment).
 * Inverse dynamics: RNEA on the tree at the loop-consistent motion, projected on the loop's
   velocity map, ``efforts = Sᵀ τ_tree`` (virtual work; the passive joints carry no effort).
+* :meth:`ClosedLoopRobot.serial_model`: the same dynamics in the serial coordinates, with
+  the ``Robot``-like surface controllers use (M, C, g, h, inverse and forward dynamics).
 
 >>> loop = load_closed_loop()
 >>> loop.inverse_dynamics([0.5, 0.1, 0.6, 0, 0], [0] * 5, [0] * 5).shape
@@ -27,7 +29,14 @@ from . import loop_kinematics as lk
 from ._checks import as_vector
 from .dynamics import fast_vector
 from .errors import InvalidInput, JointLimitViolation
-from .loop_dynamics import LOOP_FRAMES, LoopModel, build_loop_model, constraint_jacobian, selection_matrix
+from .loop_dynamics import (
+    LOOP_FRAMES,
+    LoopModel,
+    SerialLoopDynamics,
+    build_loop_model,
+    constraint_jacobian,
+    selection_matrix,
+)
 from .params import REFERENCE, Params
 
 __all__ = ["ClosedLoopRobot", "ClosureResidual", "ConstraintForces", "LoopState", "load_closed_loop"]
@@ -110,6 +119,7 @@ class ClosedLoopRobot:
         self.constraint_datas = loop.constraint_datas
         self.prox = loop.prox
         self.B = selection_matrix()
+        self._serial_model: SerialLoopDynamics | None = None
         self._frame_ids = [(self.model.getFrameId(a), self.model.getFrameId(b)) for a, b in LOOP_FRAMES]
 
     def __repr__(self) -> str:
@@ -272,6 +282,17 @@ class ClosedLoopRobot:
         Jc = constraint_jacobian(self._loop, q_tree)
         wrenches = np.linalg.lstsq(Jc.T, rhs, rcond=None)[0]
         return ConstraintForces(wrenches, float(np.linalg.norm(Jc.T @ wrenches - rhs)))
+
+    def serial_model(self) -> SerialLoopDynamics:
+        """This machine's exact dynamics in the serial coordinates ``[φ1..φ5]``, for controllers.
+
+        ``ComputedTorque(loop.serial_model())`` drives ``simulate(..., closed_loop=True)`` with
+        the exact model (see :class:`~hybrid5dof.loop_dynamics.SerialLoopDynamics`). One
+        object per loop, built on first use.
+        """
+        if self._serial_model is None:
+            self._serial_model = SerialLoopDynamics(self._loop, self.params)
+        return self._serial_model
 
     # -- energy --------------------------------------------------------------------------
     def kinetic_energy(self, q_tree: Any, v_tree: Any) -> float:

@@ -48,6 +48,7 @@ __all__ = [
     "serial_to_actuators",
     "serial_velocity_bias",
     "serial_velocity_map",
+    "serial_velocity_map_rate",
     "state_and_velocity_map",
     "tree_configuration",
     "tree_state",
@@ -182,25 +183,40 @@ def tree_configuration(q_serial: Any, params: Params | None = None, *, check_lim
     return out if batched else out[0]
 
 
+#: ``G`` with the φ2-independent entries filled in (rows in the order of TREE_JOINTS).
+_G_TEMPLATE = np.zeros((11, 5))
+_G_TEMPLATE[[_IDX["X1"], _IDX["X2"], _IDX["phi1"]], 0] = 1.0
+_G_TEMPLATE[[_IDX["beta1"], _IDX["beta2"]], 1] = -1.0
+_G_TEMPLATE[6:, :] = np.eye(5)
+
+
 def serial_velocity_map(q: Array, params: Params) -> Array:
-    """``G(q)`` (11×5) with ``v_tree = G q̇`` for serial rates q̇ (units of each row/column)."""
+    """``G(q)`` (11×5) with ``v_tree = G q̇`` for serial rates q̇ (units of each row/column).
+
+    Column φ2 holds ∂/∂φ2 of the loop closure: X_i ∓ (L3/2) sec²φ2, β_i −1, s_i (L3/2) sec φ2 tan φ2.
+    """
     half = 0.5 * params.L3
     c = math.cos(q[1])
     dx = half / (c * c)  # d/dφ2 of (L3/2) tan φ2
     ds = half * math.tan(q[1]) / c  # d/dφ2 of (L3/2) sec φ2
-    return np.array([
-        [1.0, -dx, 0.0, 0.0, 0.0],  # X1
-        [0.0, -1.0, 0.0, 0.0, 0.0],  # beta1
-        [0.0, ds, 0.0, 0.0, 0.0],  # s1
-        [1.0, dx, 0.0, 0.0, 0.0],  # X2
-        [0.0, -1.0, 0.0, 0.0, 0.0],  # beta2
-        [0.0, ds, 0.0, 0.0, 0.0],  # s2
-        [1.0, 0.0, 0.0, 0.0, 0.0],  # phi1..phi5
-        [0.0, 1.0, 0.0, 0.0, 0.0],
-        [0.0, 0.0, 1.0, 0.0, 0.0],
-        [0.0, 0.0, 0.0, 1.0, 0.0],
-        [0.0, 0.0, 0.0, 0.0, 1.0],
-    ])
+    G = _G_TEMPLATE.copy()
+    G[_IDX["X1"], 1], G[_IDX["X2"], 1] = -dx, dx
+    G[_IDX["s1"], 1] = G[_IDX["s2"], 1] = ds
+    return G
+
+
+def serial_velocity_map_rate(q: Array, v: Array, params: Params) -> Array:
+    """``Ġ(q, q̇)`` (11×5) = (∂G/∂φ2)·φ̇2: only the φ2 column of the leg rows is non-zero.
+
+    ``Ġ q̇`` equals :func:`serial_velocity_bias`.
+    """
+    half = 0.5 * params.L3
+    c, t = math.cos(q[1]), math.tan(q[1])
+    rate = np.zeros((11, 5))
+    dx_dot = half * 2.0 * t / (c * c) * v[1]  # d/dt of (L3/2) sec²φ2
+    rate[_IDX["X1"], 1], rate[_IDX["X2"], 1] = -dx_dot, dx_dot
+    rate[_IDX["s1"], 1] = rate[_IDX["s2"], 1] = half * (t * t / c + 1.0 / c**3) * v[1]
+    return rate
 
 
 def serial_velocity_bias(q: Array, v: Array, params: Params) -> Array:

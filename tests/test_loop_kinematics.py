@@ -121,6 +121,22 @@ def test_tree_state_equals_differences_of_a_serial_path(loop, q, v, a):
     np.testing.assert_allclose(a_tree, (path(h) - 2 * path(0.0) + path(-h)) / (h * h), atol=2e-5)
 
 
+@given(q=in_limit_q(), v=any_v(1.0))
+@settings(max_examples=25)
+def test_serial_velocity_map_and_its_rate_equal_finite_differences(q, v):
+    """G q̇ = d(q_tree)/dt and Ġ = dG/dt along q + t q̇ (central differences), Ġ q̇ = the bias."""
+    from hybrid5dof.loop_kinematics import serial_velocity_bias, serial_velocity_map, serial_velocity_map_rate
+
+    q[1] = np.clip(q[1], -0.9, 0.9)
+    h = 1e-6
+    G = serial_velocity_map(q, REFERENCE)
+    np.testing.assert_allclose(G @ v, (_tree(q + h * v) - _tree(q - h * v)) / (2 * h), atol=1e-8)
+    G_dot = serial_velocity_map_rate(q, v, REFERENCE)
+    fd = (serial_velocity_map(q + h * v, REFERENCE) - serial_velocity_map(q - h * v, REFERENCE)) / (2 * h)
+    np.testing.assert_allclose(G_dot, fd, atol=1e-7)
+    np.testing.assert_allclose(G_dot @ v, serial_velocity_bias(q, v, REFERENCE), atol=1e-12)
+
+
 def test_actuator_rates_and_to_serial(loop):
     q, v = np.array([0.4, 0.3, 0.5, 1.0, -2.0]), np.array([0.2, -0.5, 0.1, 1.0, 2.0])
     c2 = math.cos(q[1]) ** 2
