@@ -19,6 +19,7 @@ marker frames ``loop_i_nut_side`` and ``loop_i_rod_side``. The motors drive
 
 from __future__ import annotations
 
+import math
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -27,7 +28,7 @@ from numpy.typing import NDArray
 
 from . import loop_kinematics as lk
 from ._checks import as_vector
-from .dynamics import fast_vector
+from .dynamics import fast_triple, fast_vector
 from .errors import InvalidInput, JointLimitViolation
 from .loop_dynamics import (
     LOOP_FRAMES,
@@ -262,12 +263,21 @@ class ClosedLoopRobot:
         Args:
             q: ``[φ1..φ5]`` (5,) [m, rad, m, rad, rad]; v, a: its first and second derivatives.
             check_limits: refuse ``q`` outside the joint limits or screw strokes.
+
+        Raises:
+            InvalidInput: wrong shape, NaN or inf.
+            JointLimitViolation: out of range (unless ``check_limits=False``).
+            SingularConfiguration: ``|φ2| ≥ 89.9°`` (also with ``check_limits=False``).
         """
-        q, v, a = as_vector(q, 5, "q"), as_vector(v, 5, "v"), as_vector(a, 5, "a")
+        q, v, a = fast_triple(q, v, a, _SERIAL_SHAPE, _SERIAL_SHAPE, "a")
         if check_limits:
             lk.check_serial_limits(q[None, :], self.params)
-        q_tree, v_tree, a_tree, S = lk.state_and_velocity_map(q, v, a, self.params)
-        return S.T @ self._loop.inverse_dynamics_tree(q_tree, v_tree, a_tree)
+        # efforts = Sᵀ τ_tree = Dᵀ (Gᵀ τ_tree), D = blockdiag((∂X/∂φ)⁻¹, I3): virtual work on Gᵀ τ_tree
+        efforts = self.serial_model().equivalent_efforts(q, v, a)
+        c2_l3 = math.cos(float(q[1])) ** 2 / self.params.L3
+        tau1, tau2 = float(efforts[0]), float(efforts[1])
+        efforts[0], efforts[1] = 0.5 * tau1 - c2_l3 * tau2, 0.5 * tau1 + c2_l3 * tau2
+        return efforts
 
     def constraint_forces(self, q: Any, v: Any, a: Any, *, check_limits: bool = True) -> ConstraintForces:
         """Closure wrenches of the inverse-dynamics solution (least squares of ``Jcᵀ λ = τ_tree − B·efforts``).

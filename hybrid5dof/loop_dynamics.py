@@ -38,7 +38,8 @@ from .errors import ModelError, SimulationDiverged, SingularConfiguration
 from .loop_kinematics import (
     ACTUATED_INDEX,
     TREE_JOINTS,
-    serial_velocity_bias,
+    serial_efforts,
+    serial_tree_motion,
     serial_velocity_map,
     serial_velocity_map_rate,
 )
@@ -271,6 +272,8 @@ def _check_positive_definite(model: pin.Model) -> None:
 #: |φ2| at and beyond which the parallel pair is singular [rad] (89.9°, as ``hybrid5dof.parallel``).
 _SINGULAR_PHI2 = math.radians(89.9)
 _SHAPE = (5,)
+_ZERO = np.zeros(5)
+_ZERO.flags.writeable = False
 
 
 class SerialLoopDynamics:
@@ -323,18 +326,25 @@ class SerialLoopDynamics:
         return load(self.params).model
 
     # -- helpers -------------------------------------------------------------------------
-    def _tree(self, q: Array) -> tuple[Array, Array]:
-        """``(q_tree, G)`` of a serial configuration (closed form, SPEC §4)."""
-        phi1, phi2 = float(q[0]), float(q[1])
+    @staticmethod
+    def _check_phi2(q: Array) -> None:
+        phi2 = float(q[1])
         if not abs(phi2) < _SINGULAR_PHI2:
             raise SingularConfiguration(
                 f"phi2 = {phi2!r} rad is at or beyond the parallel pair's singularity |phi2| ≥ "
                 f"{_SINGULAR_PHI2:.6g} rad (89.9°): the nut positions φ1 ∓ (L3/2) tan φ2 diverge"
             )
-        half = 0.5 * self.params.L3
-        offset, slide = half * math.tan(phi2), half / math.cos(phi2)
-        q_tree = np.array([phi1 - offset, -phi2, slide, phi1 + offset, -phi2, slide, *q.tolist()])
-        return q_tree, serial_velocity_map(q, self.params)
+
+    def _tree(self, q: Array) -> tuple[Array, Array]:
+        """``(q_tree, G)`` of a serial configuration (closed form, SPEC §4)."""
+        self._check_phi2(q)
+        return serial_tree_motion(q, _ZERO, _ZERO, self.params)[0], serial_velocity_map(q, self.params)
+
+    def equivalent_efforts(self, q: Array, v: Array, a: Array) -> Array:
+        """``Gᵀ RNEA_tree`` (5,) of a checked (finite, shape (5,)) motion, without friction."""
+        self._check_phi2(q)
+        q_tree, v_tree, a_tree = serial_tree_motion(q, v, a, self.params)
+        return serial_efforts(q, pin.rnea(self._model, self._data, q_tree, v_tree, a_tree), self.params)
 
     def friction_torque(self, v: Any) -> Array:
         """Serial joint friction τ_f(v) = b ⊙ v + F_c ⊙ tanh(v / v_s), shape (5,) [N or N·m]."""
@@ -358,15 +368,14 @@ class SerialLoopDynamics:
 
     def gravity(self, q: Any) -> Array:
         """``g(q) = Gᵀ g_tree`` (5,): the equivalent joint efforts that hold the machine still."""
-        q_tree, G = self._tree(fast_vector(q, _SHAPE, "q"))
-        return G.T @ pin.computeGeneralizedGravity(self._model, self._data, q_tree)
+        q = fast_vector(q, _SHAPE, "q")
+        q_tree, _ = self._tree(q)
+        return serial_efforts(q, pin.computeGeneralizedGravity(self._model, self._data, q_tree), self.params)
 
     def nonlinear_effects(self, q: Any, v: Any) -> Array:
         """``h(q, q̇) = C q̇ + g + τ_f`` (5,), so that ``τ = M q̈ + h``."""
         q, v = fast_pair(q, v, _SHAPE, _SHAPE)
-        q_tree, G = self._tree(q)
-        bias = serial_velocity_bias(q, v, self.params)
-        h = G.T @ pin.rnea(self._model, self._data, q_tree, G @ v, bias)
+        h = self.equivalent_efforts(q, v, _ZERO)
         return h if self.friction.is_zero else h + self.friction.torque(v)
 
     def inverse_dynamics(self, q: Any, v: Any, a: Any) -> Array:
@@ -376,9 +385,7 @@ class SerialLoopDynamics:
         (:meth:`hybrid5dof.closed_loop.ClosedLoopRobot.inverse_dynamics`, plus friction).
         """
         q, v, a = fast_triple(q, v, a, _SHAPE, _SHAPE, "a")
-        q_tree, G = self._tree(q)
-        a_tree = G @ a + serial_velocity_bias(q, v, self.params)
-        tau = G.T @ pin.rnea(self._model, self._data, q_tree, G @ v, a_tree)
+        tau = self.equivalent_efforts(q, v, a)
         return tau if self.friction.is_zero else tau + self.friction.torque(v)
 
     def forward_dynamics(self, q: Any, v: Any, tau: Any) -> Array:

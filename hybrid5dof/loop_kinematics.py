@@ -45,7 +45,9 @@ __all__ = [
     "actuator_velocity_map",
     "actuators_to_serial",
     "check_serial_limits",
+    "serial_efforts",
     "serial_to_actuators",
+    "serial_tree_motion",
     "serial_velocity_bias",
     "serial_velocity_map",
     "serial_velocity_map_rate",
@@ -291,10 +293,38 @@ def tree_state(
 def state_and_velocity_map(q: Array, v: Array, a: Array, params: Params) -> tuple[Array, Array, Array, Array]:
     """Unchecked fused form for hot paths: ``(q_tree, v_tree, a_tree, S)`` of a serial motion."""
     G = serial_velocity_map(q, params)
-    phi1, phi2 = float(q[0]), float(q[1])
-    offset, slide = 0.5 * params.L3 * math.tan(phi2), 0.5 * params.L3 / math.cos(phi2)
-    q_tree = np.array([phi1 - offset, -phi2, slide, phi1 + offset, -phi2, slide, *q.tolist()])
-    return q_tree, G @ v, G @ a + serial_velocity_bias(q, v, params), G @ _serial_from_actuator_rates(q, params)
+    q_tree, v_tree, a_tree = serial_tree_motion(q, v, a, params)
+    return q_tree, v_tree, a_tree, G @ _serial_from_actuator_rates(q, params)
+
+
+def serial_tree_motion(q: Array, v: Array, a: Array, params: Params) -> tuple[Array, Array, Array]:
+    """Unchecked scalar form of :func:`tree_state` for hot paths: ``(q_tree, G q̇, G q̈ + Ġ q̇)``."""
+    half = 0.5 * params.L3
+    qs, vs, acc = q.tolist(), v.tolist(), a.tolist()
+    c, t = math.cos(qs[1]), math.tan(qs[1])
+    offset, slide = half * t, half / c
+    dx, ds = half / (c * c), half * t / c  # the φ2 column of G (see serial_velocity_map)
+    w2 = vs[1] * vs[1]
+    bias_x, bias_s = half * 2.0 * t / (c * c) * w2, half * (t * t / c + 1.0 / c**3) * w2  # serial_velocity_bias
+    x_rate, s_rate = dx * vs[1], ds * vs[1]
+    x_acc, s_acc = dx * acc[1] + bias_x, ds * acc[1] + bias_s
+    q_tree = np.array([qs[0] - offset, -qs[1], slide, qs[0] + offset, -qs[1], slide, *qs])
+    v_tree = np.array([vs[0] - x_rate, -vs[1], s_rate, vs[0] + x_rate, -vs[1], s_rate, *vs])
+    a_tree = np.array([acc[0] - x_acc, -acc[1], s_acc, acc[0] + x_acc, -acc[1], s_acc, *acc])
+    return q_tree, v_tree, a_tree
+
+
+def serial_efforts(q: Array, tau_tree: Array, params: Params) -> Array:
+    """Unchecked scalar form of ``G(q)ᵀ τ_tree`` (5,): tree efforts (11,) as serial-joint efforts."""
+    half = 0.5 * params.L3
+    c, t = math.cos(float(q[1])), math.tan(float(q[1]))
+    dx, ds = half / (c * c), half * t / c
+    f = tau_tree.tolist()
+    return np.array([
+        f[0] + f[3] + f[6],
+        dx * (f[3] - f[0]) - f[1] - f[4] + ds * (f[2] + f[5]) + f[7],
+        f[8], f[9], f[10],
+    ])
 
 
 def actuator_configuration(

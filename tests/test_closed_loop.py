@@ -10,7 +10,13 @@ from conftest import any_v, in_limit_q
 from hypothesis import given, settings
 
 import hybrid5dof
-from hybrid5dof import InvalidInput, InvalidParameters, JointLimitViolation, SimulationDiverged
+from hybrid5dof import (
+    InvalidInput,
+    InvalidParameters,
+    JointLimitViolation,
+    SimulationDiverged,
+    SingularConfiguration,
+)
 from hybrid5dof.closed_loop import load_closed_loop
 from hybrid5dof.loop_kinematics import TREE_JOINTS
 from hybrid5dof.params import REFERENCE
@@ -258,6 +264,8 @@ def test_dynamics_refuse_bad_input(loop):
         loop.inverse_dynamics([0.5, 1.2, 0.6, 0, 0], np.zeros(5), np.zeros(5))
     assert np.all(np.isfinite(loop.inverse_dynamics([0.5, 1.2, 0.6, 0, 0], np.zeros(5), np.zeros(5),
                                                     check_limits=False)))
+    with pytest.raises(SingularConfiguration, match=r"phi2 = 1\.5707963267948966 rad is at or beyond"):
+        loop.inverse_dynamics([0.5, math.pi / 2, 0.6, 0, 0], np.zeros(5), np.zeros(5), check_limits=False)
     bad = q_tree.copy()
     bad[0] = 3.0
     with pytest.raises(JointLimitViolation, match=r"X1 = 3\.0 m is outside the screw stroke \[-0\.48, 2\.08\] m"):

@@ -86,7 +86,10 @@ def test_massless_nuts_give_the_serial_model_friction_included(q, v, a):
 @given(q=in_limit_q(), v=any_v(), a=any_v())
 @settings(max_examples=40)
 def test_inverse_dynamics_maps_by_virtual_work_to_the_closed_loop_efforts(loop, view, q, v, a):
-    """F = (∂X/∂φ)⁻ᵀ [τ1, τ2] and τ3..τ5 are ClosedLoopRobot.inverse_dynamics (reference masses)."""
+    """F = (∂X/∂φ)⁻ᵀ [τ1, τ2] and τ3..τ5 are ClosedLoopRobot.inverse_dynamics (reference masses).
+
+    (Both share the tree RNEA; ClosedLoopRobot.inverse_dynamics is checked against hand formulas
+    and Pinocchio's constrained solver in test_closed_loop.py, the view against the solver below.)"""
     tau = view.inverse_dynamics(q, v, a)
     efforts = loop.inverse_dynamics(q, v, a)
     forces = np.linalg.solve(_screw_jacobian(q[1], REFERENCE.L3).T, tau[:2])

@@ -125,7 +125,13 @@ def test_tree_state_equals_differences_of_a_serial_path(loop, q, v, a):
 @settings(max_examples=25)
 def test_serial_velocity_map_and_its_rate_equal_finite_differences(q, v):
     """G q̇ = d(q_tree)/dt and Ġ = dG/dt along q + t q̇ (central differences), Ġ q̇ = the bias."""
-    from hybrid5dof.loop_kinematics import serial_velocity_bias, serial_velocity_map, serial_velocity_map_rate
+    from hybrid5dof.loop_kinematics import (
+        serial_efforts,
+        serial_tree_motion,
+        serial_velocity_bias,
+        serial_velocity_map,
+        serial_velocity_map_rate,
+    )
 
     q[1] = np.clip(q[1], -0.9, 0.9)
     h = 1e-6
@@ -135,6 +141,14 @@ def test_serial_velocity_map_and_its_rate_equal_finite_differences(q, v):
     fd = (serial_velocity_map(q + h * v, REFERENCE) - serial_velocity_map(q - h * v, REFERENCE)) / (2 * h)
     np.testing.assert_allclose(G_dot, fd, atol=1e-7)
     np.testing.assert_allclose(G_dot @ v, serial_velocity_bias(q, v, REFERENCE), atol=1e-12)
+    # the scalar hot-path forms agree with the matrices
+    a = v[::-1].copy()
+    q_tree, v_tree, a_tree = serial_tree_motion(q, v, a, REFERENCE)
+    np.testing.assert_allclose(q_tree, _tree(q), atol=1e-15)
+    np.testing.assert_allclose(v_tree, G @ v, atol=1e-13)
+    np.testing.assert_allclose(a_tree, G @ a + G_dot @ v, atol=1e-12)
+    tau_tree = np.arange(1.0, 12.0) * (1 + v[0])
+    np.testing.assert_allclose(serial_efforts(q, tau_tree, REFERENCE), G.T @ tau_tree, atol=1e-12)
 
 
 def test_actuator_rates_and_to_serial(loop):
