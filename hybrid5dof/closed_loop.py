@@ -6,7 +6,7 @@ marker frames ``loop_i_nut_side`` and ``loop_i_rod_side``. The motors drive
 ``u = [X1, X2, φ3, φ4, φ5]``; their efforts are ``[F1, F2, τ3, τ4, τ5]`` (N, N, N, N·m, N·m).
 
 * Forward dynamics: Pinocchio's ``constraintDynamics`` with Baumgarte stabilisation
-  (see :mod:`hybrid5dof.loop_dynamics` for the massless-slide treatment).
+  (see :mod:`hybrid5dof.loop_dynamics` for the treatment of massless bodies).
 * Inverse dynamics: RNEA on the tree at the loop-consistent motion, projected on the loop's
   velocity map, ``efforts = Sᵀ τ_tree`` (virtual work; the passive joints carry no effort).
 * :meth:`ClosedLoopRobot.serial_model`: the same dynamics in the serial coordinates, with

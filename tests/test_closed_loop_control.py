@@ -171,3 +171,13 @@ def test_view_refuses_bad_input(view):
         view.gravity([0.5, math.pi / 2, 0.5, 0.0, 0.0])
     with pytest.raises(SingularConfiguration, match=r"phi2 = -1\.6 rad"):
         view.coriolis_matrix([0.5, -1.6, 0.5, 0.0, 0.0], np.zeros(5))
+
+
+def test_with_massless_nuts_the_serial_chain_is_exact_on_the_closed_loop_plant():
+    """SPEC §2: without nut/block mass the equivalent serial chain *is* the machine, so computed
+    torque on it tracks the closed-loop plant exactly (measured ~6e-10 over 0.5 s of the saddle)."""
+    params = REFERENCE.replace(nut_block_mass=0.0)
+    serial = hybrid5dof.load(params)
+    run = hybrid5dof.simulate(serial, trajectory.saddle(params), ComputedTorque(serial), closed_loop=True,
+                              duration=0.5)
+    assert np.abs(run.q - run.q_ref).max() < 1e-7
