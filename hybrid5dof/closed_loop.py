@@ -33,11 +33,11 @@ from .errors import InvalidInput, JointLimitViolation
 from .loop_dynamics import (
     LOOP_FRAMES,
     LoopModel,
-    SerialLoopDynamics,
     build_loop_model,
     constraint_jacobian,
     selection_matrix,
 )
+from .loop_serial import SerialLoopDynamics
 from .params import REFERENCE, Params
 
 __all__ = ["ClosedLoopRobot", "ClosureResidual", "ConstraintForces", "LoopState", "load_closed_loop"]
@@ -297,7 +297,7 @@ class ClosedLoopRobot:
         """This machine's exact dynamics in the serial coordinates ``[φ1..φ5]``, for controllers.
 
         ``ComputedTorque(loop.serial_model())`` drives ``simulate(..., closed_loop=True)`` with
-        the exact model (see :class:`~hybrid5dof.loop_dynamics.SerialLoopDynamics`). One
+        the exact model (see :class:`~hybrid5dof.loop_serial.SerialLoopDynamics`). One
         object per loop, built on first use.
         """
         if self._serial_model is None:
