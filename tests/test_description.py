@@ -129,3 +129,20 @@ def test_from_urdf_loads_the_committed_description():
     assert robot.nq == 11 and robot.tool_frame == "tool"
     with pytest.raises(ModelError, match="tool frame 'nope' is not in the model"):
         from_urdf(description.URDF_PATH, "nope")
+
+
+def test_urdf_passes_urdfdom_check_urdf(urdf_text, tmp_path):
+    # urdfdom's own checker (the parser behind ROS tools), shipped with pin's cmeel-urdfdom
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    tool = Path(sys.executable).parent / "check_urdf"
+    checker = str(tool) if tool.exists() else shutil.which("check_urdf")
+    if checker is None:
+        pytest.skip("urdfdom's check_urdf is not installed")
+    result = subprocess.run([checker, str(description.URDF_PATH)], capture_output=True, text=True, timeout=30)
+    assert result.returncode == 0, result.stderr
+    assert "Successfully Parsed XML" in result.stdout
+    assert "child(1):  tool" in result.stdout
