@@ -6,9 +6,9 @@ Everything is preallocated; Pinocchio is called directly on the arrays; no objec
 per step apart from what the controller and Pinocchio return.
 
 The control law is a :data:`hybrid5dof.control.base.Law` ``law(t, i, q, v, qv, x)`` over
-reference arrays indexed by ``i`` (see :func:`controller_law`): the controller's unchecked
-fast path when it has one (the simulator checked every shape once before the run), else its
-checked ``output`` on per-sample reference objects. A serial plant under continuous control
+reference arrays indexed by ``i`` (see :func:`hybrid5dof.control.base.controller_law`): the
+controller's unchecked fast path when it has one (the simulator checked every shape once
+before the run), else its checked ``output`` on per-sample reference objects. A serial plant under continuous control
 runs :func:`integrate`'s lean loop, which checks for divergence on the recorded states every
 :data:`CHECK_EVERY` steps instead of every step (same error, same time and component).
 """
@@ -23,10 +23,10 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from .control.base import Law, simulation_law
+from .control.base import Law
 from .errors import InvalidInput, SimulationDiverged
 
-__all__ = ["CHECK_EVERY", "ClosedLoopPlant", "Recorder", "SerialPlant", "controller_law", "integrate"]
+__all__ = ["CHECK_EVERY", "ClosedLoopPlant", "Recorder", "SerialPlant", "integrate"]
 
 Array = NDArray[np.float64]
 Disturbance = Callable[[float, Array, Array], Any]
@@ -36,28 +36,6 @@ INTEGRATORS = ("rk4", "semi-implicit-euler")
 #: Steps between two divergence checks of the lean serial loop (every step with a disturbance,
 #: which is user code that must not see a diverged state).
 CHECK_EVERY = 16
-
-
-def controller_law(controller: Any, q_ref: Array, qd_ref: Array, qdd_ref: Array,
-                   make_sample: Callable[[Array, Array, Array], Any]) -> tuple[Law, bool]:
-    """The control law over reference rows, and whether it is the unchecked fast path.
-
-    Args:
-        controller: a :class:`hybrid5dof.control.Controller` or any object with ``output``.
-        q_ref, qd_ref, qdd_ref: reference rows, finite float64 arrays (M, nv).
-        make_sample: ``make_sample(q, qd, qdd)`` builds the reference object ``output`` receives
-            (used only without a fast path).
-    """
-    law = simulation_law(controller, q_ref, qd_ref, qdd_ref)
-    if law is not None:
-        return law, True
-    samples = [make_sample(q, qd, qdd) for q, qd, qdd in zip(q_ref, qd_ref, qdd_ref, strict=True)]
-    output = controller.output
-
-    def checked_law(t: float, i: int, q: Array, v: Array, qv: Array, x: Array) -> tuple[Array, Array]:
-        return output(t, q, v, samples[i], x)
-
-    return checked_law, False
 
 
 class SerialPlant:
@@ -219,9 +197,9 @@ def integrate(
 
     Args:
         plant: the plant (:class:`SerialPlant` or :class:`ClosedLoopPlant`).
-        law: the control law ``law(t, i, q, v, qv, x) -> (tau, x_dot)`` (:func:`controller_law`);
-            reference row ``i = 2k`` (RK4) or ``k`` (Euler) is time ``k·dt``, RK4's odd rows are
-            the half steps.
+        law: the control law ``law(t, i, q, v, qv, x) -> (tau, x_dot)``
+            (:func:`~hybrid5dof.control.base.controller_law`); reference row ``i = 2k`` (RK4) or
+            ``k`` (Euler) is time ``k·dt``, RK4's odd rows are the half steps.
         y0: initial state ``[y_mech, x]``.
         dt: step [s].
         n_steps: number of steps.

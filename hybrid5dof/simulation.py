@@ -18,9 +18,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._checks import as_finite_float
+from .control.base import controller_law
 from .errors import InfeasibleTrajectory, InvalidInput
 from .history import History, joint_units
-from .integrators import INTEGRATORS, ClosedLoopPlant, Recorder, SerialPlant, controller_law, integrate
+from .integrators import INTEGRATORS, ClosedLoopPlant, Recorder, SerialPlant, integrate
 from .params import Params
 
 __all__ = ["INTEGRATORS", "mass_perturbed", "simulate"]

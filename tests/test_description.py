@@ -131,7 +131,7 @@ def test_from_urdf_loads_the_committed_description():
         from_urdf(description.URDF_PATH, "nope")
 
 
-def test_urdf_passes_urdfdom_check_urdf(urdf_text, tmp_path):
+def test_urdf_passes_urdfdom_check_urdf():
     # urdfdom's own checker (the parser behind ROS tools), shipped with pin's cmeel-urdfdom
     import shutil
     import subprocess

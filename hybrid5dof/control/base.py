@@ -35,6 +35,7 @@ __all__ = [
     "ReferenceLike",
     "as_gain",
     "check_reference",
+    "controller_law",
     "model_friction",
     "plain_gain",
     "simulation_law",
@@ -215,6 +216,28 @@ def simulation_law(controller: Any, q_ref: Array, qd_ref: Array, qdd_ref: Array)
     if _defining_class(cls, "_simulation_law") > unchecked_at:
         return Controller._simulation_law(controller, q_ref, qd_ref, qdd_ref)
     return controller._simulation_law(q_ref, qd_ref, qdd_ref)
+
+
+def controller_law(controller: Any, q_ref: Array, qd_ref: Array, qdd_ref: Array,
+                   make_sample: Callable[[Array, Array, Array], Any]) -> tuple[Law, bool]:
+    """The control law over reference rows, and whether it is the unchecked fast path.
+
+    Args:
+        controller: a :class:`hybrid5dof.control.Controller` or any object with ``output``.
+        q_ref, qd_ref, qdd_ref: reference rows, finite float64 arrays (M, nv).
+        make_sample: ``make_sample(q, qd, qdd)`` builds the reference object ``output`` receives
+            (used only without a fast path).
+    """
+    law = simulation_law(controller, q_ref, qd_ref, qdd_ref)
+    if law is not None:
+        return law, True
+    samples = [make_sample(q, qd, qdd) for q, qd, qdd in zip(q_ref, qd_ref, qdd_ref, strict=True)]
+    output = controller.output
+
+    def checked_law(t: float, i: int, q: Array, v: Array, qv: Array, x: Array) -> tuple[Array, Array]:
+        return output(t, q, v, samples[i], x)
+
+    return checked_law, False
 
 
 def plain_gain(gain: Array) -> float | list[float]:
