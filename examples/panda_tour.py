@@ -1,0 +1,16 @@
+"""The toolkit on example-robot-data's panda: dynamics identities, numerical IK, computed torque, plots, HTML.
+
+A thin entry point to ``generic_arm.run``, which works unchanged on any arm it knows.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from generic_arm import run  # noqa: E402
+
+if __name__ == "__main__":
+    run("panda", Path("out/examples/panda"))
