@@ -10,7 +10,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from generic_arm import run  # noqa: E402
+from generic_arm import run
 
 if __name__ == "__main__":
     run("panda", Path("out/examples/panda"))
