@@ -7,30 +7,18 @@ for each controller (the simulator calls it 4× per RK4 step), the ratio to one 
 
 from __future__ import annotations
 
+import sys
 import time
-from typing import NamedTuple
+from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import best_of, machine
+
 import hybrid5dof
 from hybrid5dof.control import ComputedTorque, IndependentJointPID, PDGravity, SlidingMode, pid_step_scenario
-
-
-class Sample(NamedTuple):
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
-
-
-def per_call(function, repeats: int) -> float:
-    """Best-of-3 mean time per call [s]."""
-    best = np.inf
-    for _ in range(3):
-        start = time.perf_counter()
-        for _ in range(repeats):
-            function()
-        best = min(best, (time.perf_counter() - start) / repeats)
-    return best
+from hybrid5dof.trajectory import JointSample
 
 
 def main() -> None:
@@ -38,8 +26,9 @@ def main() -> None:
     rng = np.random.default_rng(0)
     q = np.array([0.8, 0.1, 0.6, 0.2, -0.3])
     v = rng.normal(size=5)
-    reference = Sample(q + 0.01, rng.normal(size=5), rng.normal(size=5))
-    aba = per_call(lambda: robot.forward_dynamics(q, v, v), 20000)
+    reference = JointSample(q + 0.01, rng.normal(size=5), rng.normal(size=5))
+    print(f"machine: {machine()}")
+    aba = best_of(lambda: robot.forward_dynamics(q, v, v), repeat=3, number=20000)
     print(f"ABA (plant) per call: {aba * 1e6:8.2f} µs")
     controllers = [
         ComputedTorque(robot),
@@ -49,7 +38,7 @@ def main() -> None:
     ]
     for controller in controllers:
         x = controller.initial_state(q, v, reference)
-        cost = per_call(lambda c=controller, x=x: c.output(0.0, q, v, reference, x), 10000)
+        cost = best_of(lambda c=controller, x=x: c.output(0.0, q, v, reference, x), repeat=3, number=10000)
         print(f"{controller.name:>24}: {cost * 1e6:8.2f} µs per output()  ({cost / aba:5.1f}× ABA)")
     for prefilter in (False, True):
         start = time.perf_counter()
