@@ -86,6 +86,29 @@ def test_position_ik_bad_input() -> None:
         kinematics.inverse_position([0.0, -1.0, -1.5], phi5=float("inf"))
 
 
+def test_position_ik_turns_periodic_joints_into_finite_limits() -> None:
+    """φ4, φ5 with finite limits: ψ − φ2 outside them is the same pose one turn away."""
+    limited = REFERENCE.replace(q_lower=(*REFERENCE.q_lower[:3], -math.pi, 3.0),
+                                q_upper=(*REFERENCE.q_upper[:3], math.pi, 4.0))
+    point = [-L1 * 0.5, -1.0, -1.5]  # φ2 = 30°
+    q, ok = kinematics.inverse_position(point, psi=3.1, phi5=3.5 - 4 * math.pi, params=limited)
+    assert ok is True
+    # by hand: φ4 = 3.1 − π/6 = 2.576 is inside [−π, π]; φ5 = 3.5 − 4π comes back to 3.5
+    assert q[3] == pytest.approx(3.1 - math.pi / 6, abs=1e-12) and q[4] == pytest.approx(3.5, abs=1e-12)
+    q, ok = kinematics.inverse_position(point, psi=-3.0, phi5=3.5, params=limited)
+    assert ok is True and q[3] == pytest.approx(-3.0 - math.pi / 6 + 2 * math.pi, abs=1e-12)
+    np.testing.assert_allclose(kinematics.forward(q, limited)[:3, :3],
+                               kinematics.forward([0.0, 0.0, 0.0, -3.0, 3.5])[:3, :3], atol=1e-12)
+    # no turn of φ5 = 5.0 fits in [3, 4]: flagged, value kept, strict names the joint
+    q, ok = kinematics.inverse_position(point, psi=0.0, phi5=5.0, params=limited)
+    assert ok is False and q[4] == 5.0
+    with pytest.raises(UnreachablePose, match=r"phi5 = 5 rad .*outside its range \[3, 4\] rad by 1 rad"):
+        kinematics.inverse_position(point, psi=0.0, phi5=5.0, params=limited, strict=True)
+    # unlimited joints (the reference) are never wrapped: a continuous ψ(t) stays continuous
+    q, _ = kinematics.inverse_position(point, psi=10.0, phi5=-20.0)
+    assert q[3] == pytest.approx(10.0 - math.pi / 6) and q[4] == -20.0
+
+
 # -- inverse (full pose) ------------------------------------------------------------------
 def rot(axis: str, angle: float) -> np.ndarray:
     c, s = math.cos(angle), math.sin(angle)

@@ -25,6 +25,21 @@ Array = NDArray[np.float64]
 
 # |px| may exceed L1 by rounding only (points computed by FK at |φ2| = 90°).
 _REACH_SLACK = 1e-12
+_TWO_PI = 2.0 * math.pi
+_PERIODIC = (3, 4)  # φ4, φ5: revolute joints, any value modulo 2π gives the same pose
+
+
+def _shift_into_range(values: Array, lower: float, upper: float) -> Array:
+    """Shift the entries of ``values`` [rad] outside [lower, upper] by 2πk into it where a turn fits.
+
+    Entries already inside (and every entry of an unlimited joint) are left untouched, so a
+    continuous input stays continuous; NaN entries stay NaN.
+    """
+    with np.errstate(invalid="ignore"):
+        up = values + _TWO_PI * np.ceil((lower - values) / _TWO_PI)  # smallest turn ≥ lower
+        down = values + _TWO_PI * np.floor((upper - values) / _TWO_PI)  # largest turn ≤ upper
+        shifted = np.where((values < lower) & (up <= upper), up, values)
+        return np.where((values > upper) & (down >= lower), down, shifted)
 
 
 def _per_point(value: Any, n: int, name: str) -> Array:
@@ -55,6 +70,8 @@ def inverse_position(
         psi: tool heading ψ = φ2 + φ4 [rad], scalar or shape (N,); φ4 = ψ − φ2 (not wrapped,
             so a continuous ψ(t) gives a continuous φ4(t)).
         phi5: angle of the 45° joint [rad], scalar or shape (N,).
+            Where φ4 or φ5 has finite limits, a value outside them is shifted by a whole
+            number of turns into them when one fits (the same pose).
         params: parameter set (reference when ``None``).
         within_limits: include the joint limits in ``reachable``.
         strict: raise on the first unreachable point instead of flagging it.
@@ -84,6 +101,8 @@ def inverse_position(
     q[:, 2] = -p.L0 - pz
     q[:, 3] = psi_n - phi2
     q[:, 4] = phi5_n
+    for joint in _PERIODIC:
+        q[:, joint] = _shift_into_range(q[:, joint], p.lower[joint], p.upper[joint])
     q[~solvable] = np.nan
     reachable = solvable.copy()
     if within_limits:
