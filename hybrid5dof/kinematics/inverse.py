@@ -127,6 +127,20 @@ def _branches(T: Array, p: Params) -> list[tuple[str, Array]]:
     return branches
 
 
+def _check_seed(seed: Any, tol: float) -> Array:
+    """The seed as a finite (5,) vector whose φ4, φ5 are small enough to place a turn within ``tol``."""
+    seed_q = as_vector(seed, 5, "seed")
+    # a value near |seed| carries a rounding of up to |seed|·2⁻⁵²; keep it 16 times below tol
+    largest = tol * 2.0**48
+    for joint in _PERIODIC:
+        if abs(seed_q[joint]) > largest:
+            raise InvalidInput(
+                f"seed {JOINT_NAMES[joint]} = {seed_q[joint]:.6g} rad is too large to place a solution near it "
+                f"to tol = {tol:.3g}: |seed {JOINT_NAMES[joint]}| must be ≤ {largest:.6g} rad"
+            )
+    return seed_q
+
+
 def _verify(qs: Array, T: Array, p: Params, tol: float) -> None:
     """Raise unless the closed-form FK of every row of ``qs`` (N, 5) gives ``T``."""
     error = np.abs(forward(qs, p) - T)
@@ -181,7 +195,8 @@ def inverse(
             R32 − R33 = 1 (with the angular distance; unless ``approximate``); |px| > L1; or
             no solution lies inside the joint limits (each joint that leaves its range and
             by how much).
-        InvalidInput: a bad seed or tol.
+        InvalidInput: a bad seed (shape, NaN/inf, |φ4| or |φ5| > tol·2⁴⁸ rad, where a whole
+            turn can no longer be placed to ``tol``) or a bad tol.
     """
     p = REFERENCE if params is None else params
     tol = as_finite_float(tol, "tol")
@@ -191,7 +206,7 @@ def inverse(
         T = check_rigid_transform(T, tol)
     except InvalidInput as exc:  # an impossible pose is unreachable too (UnreachablePose ⊂ InvalidInput)
         raise UnreachablePose(f"target is not a rigid transform: {exc}") from exc
-    seed_q = None if seed is None else as_vector(seed, 5, "seed")
+    seed_q = None if seed is None else _check_seed(seed, tol)
     reachable_R, residual = nearest_reachable_rotation(T[:3, :3])
     if residual > tol and not approximate:
         raise UnreachablePose(
