@@ -167,7 +167,7 @@ def test_seed_unwraps_and_orders_nearest_first() -> None:
     # a seed of 1e5 rad still works (rounding 1e-11 rad); at 1e20 rad no turn is representable
     far = kinematics.inverse(T, seed=[0.0, 0.0, 0.0, 1e5, 0.0])[0]
     assert abs(far[3] - 1e5) <= math.pi and np.allclose(kinematics.forward(far), T, atol=1e-9)
-    with pytest.raises(InvalidInput, match=r"seed phi4 = 1e\+20 rad is too large .*must be ≤ 2\.81475e\+05 rad"):
+    with pytest.raises(InvalidInput, match=r"seed phi4 = 1e\+20 rad is too large .*must be ≤ 281475 rad"):
         kinematics.inverse(T, seed=[0.0, 0.0, 0.0, 1e20, 0.0])
 
 
