@@ -80,8 +80,14 @@ def check_inertia(name: str, mass: float, com: Any, inertia_com: Any, *, allow_m
     carries no inertia, the tensor is symmetric, positive semi-definite, satisfies the
     triangle inequality, and the 4×4 pseudo-inertia is positive semi-definite.
     """
-    com_a = np.asarray(com, dtype=float)
-    inertia = np.asarray(inertia_com, dtype=float)
+    try:
+        mass = float(mass)
+        com_a = np.asarray(com, dtype=float)
+        inertia = np.asarray(inertia_com, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidParameters(
+            f"{name}: mass, COM and inertia must be numeric, got mass={mass!r}, com={com!r}, inertia={inertia_com!r}"
+        ) from exc
     if com_a.shape != (3,) or inertia.shape != (3, 3):
         raise InvalidParameters(
             f"{name}: COM must be shape (3,) and inertia (3, 3), got {com_a.shape}, {inertia.shape}"
@@ -164,6 +170,9 @@ class Params:
     effort_limits: tuple[float, ...] = (20000.0, 5000.0, 20000.0, 1000.0, 1000.0)
 
     def __post_init__(self) -> None:
+        # lists and arrays become nested tuples of floats: hashable, comparable, immutable
+        for name, shape in _FIELD_SHAPES.items():
+            object.__setattr__(self, name, _as_float_tuple(name, getattr(self, name), shape))
         _validate(self)
 
     # -- derived quantities (arrays are fresh copies: the dataclass stays immutable) --
@@ -201,29 +210,61 @@ class Params:
 
     def link(self, index: int) -> tuple[float, NDArray[np.float64], NDArray[np.float64]]:
         """Mass [kg], COM [m] (3,) and inertia about the COM [kg·m²] (3, 3) of DH link ``index`` (1..5)."""
-        if index not in range(1, 6):
+        if not isinstance(index, (int, np.integer)) or isinstance(index, bool) or index not in range(1, 6):
             raise InvalidParameters(f"link index must be 1..5, got {index!r}")
         i = index - 1
         return float(self.link_masses[i]), np.array(self.link_coms[i]), np.array(self.link_inertias[i])
 
     def replace(self, **changes: Any) -> Params:
-        """Return a copy with ``changes`` applied (validated like any construction)."""
+        """Return a copy with ``changes`` applied (validated like any construction).
+
+        Raises:
+            InvalidParameters: an unknown field name (the message lists the valid ones) or a bad value.
+        """
+        unknown = sorted(set(changes) - set(_FIELD_SHAPES))
+        if unknown:
+            raise InvalidParameters(f"unknown parameter(s) {unknown}; valid names: {sorted(_FIELD_SHAPES)}")
         return dataclasses.replace(self, **changes)
+
+
+#: Shape of every field; () marks a scalar.
+_FIELD_SHAPES: dict[str, tuple[int, ...]] = {
+    "L0": (), "L1": (), "L3": (), "q_lower": (5,), "q_upper": (5,), "link_masses": (5,),
+    "link_coms": (5, 3), "link_inertias": (5, 3, 3), "nut_block_mass": (), "block_mass_fraction": (),
+    "block_size": (3,), "screw_stroke": (2,), "gravity": (), "viscous_friction": (5,),
+    "coulomb_friction": (5,), "rotor_inertia": (5,), "velocity_limits": (5,), "effort_limits": (5,),
+}
+
+
+def _as_float_tuple(name: str, value: Any, shape: tuple[int, ...]) -> Any:
+    """``value`` as a float (shape ``()``) or nested tuples of floats of ``shape``, else InvalidParameters."""
+    kind = "a number" if not shape else f"numbers of shape {shape}"
+    if isinstance(value, (bool, np.bool_, str, bytes)):
+        raise InvalidParameters(f"{name} must be {kind}, got {value!r}")
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidParameters(f"{name} must be {kind}, got {value!r}") from exc
+    if array.shape != shape:
+        entries = f"{shape[0]} entries" if shape else "a scalar"
+        raise InvalidParameters(f"{name} must have {entries} (shape {shape}), got shape {array.shape}: {value!r}")
+    return float(array) if not shape else _nested_tuple(array.tolist())
+
+
+def _nested_tuple(values: Any) -> Any:
+    return tuple(_nested_tuple(v) for v in values) if isinstance(values, list) else float(values)
 
 
 def _validate(p: Params) -> None:
     for name in ("L0", "L1", "L3", "gravity"):
         value = getattr(p, name)
-        if not isinstance(value, (int, float)) or not math.isfinite(value):
+        if not math.isfinite(value):
             raise InvalidParameters(f"{name} must be a finite number, got {value!r}")
     for name in ("L0", "L1", "L3"):
         if getattr(p, name) <= 0.0:
             raise InvalidParameters(f"{name} must be a positive length in m, got {getattr(p, name)!r}")
     if p.gravity < 0.0:
         raise InvalidParameters(f"gravity must be ≥ 0 m/s², got {p.gravity!r}")
-    for name in ("q_lower", "q_upper", "link_masses", "viscous_friction", "coulomb_friction", "rotor_inertia"):
-        if len(getattr(p, name)) != 5:
-            raise InvalidParameters(f"{name} must have 5 entries (one per joint), got {len(getattr(p, name))}")
     lower, upper = p.lower, p.upper
     if np.any(np.isnan(lower)) or np.any(np.isnan(upper)):
         raise InvalidParameters(f"joint limits must not be NaN: q_lower={p.q_lower}, q_upper={p.q_upper}")
@@ -244,14 +285,12 @@ def _validate(p: Params) -> None:
         )
     for name in ("velocity_limits", "effort_limits"):
         values = np.asarray(getattr(p, name), dtype=float)
-        if values.shape != (5,) or np.any(np.isnan(values)) or np.any(values <= 0.0):
-            raise InvalidParameters(f"{name} must hold 5 positive values, got {getattr(p, name)}")
+        if not (np.all(np.isfinite(values)) and np.all(values > 0.0)):
+            raise InvalidParameters(f"{name} must hold 5 positive finite values, got {getattr(p, name)}")
     for name in ("viscous_friction", "coulomb_friction", "rotor_inertia"):
         values = np.asarray(getattr(p, name), dtype=float)
         if not np.all(np.isfinite(values)) or np.any(values < 0.0):
             raise InvalidParameters(f"{name} entries must be finite and ≥ 0, got {getattr(p, name)}")
-    if len(p.link_coms) != 5 or len(p.link_inertias) != 5:
-        raise InvalidParameters("link_coms and link_inertias must hold 5 entries (links 1..5)")
     for i in range(5):
         check_inertia(f"link {i + 1}", float(p.link_masses[i]), p.link_coms[i], p.link_inertias[i])
     if p.total_moving_mass <= 0.0:
@@ -260,9 +299,11 @@ def _validate(p: Params) -> None:
         raise InvalidParameters(f"nut_block_mass must be ≥ 0 kg, got {p.nut_block_mass!r}")
     if not 0.0 <= p.block_mass_fraction <= 1.0:
         raise InvalidParameters(f"block_mass_fraction must lie in [0, 1], got {p.block_mass_fraction!r}")
-    if len(p.block_size) != 3 or any(not (math.isfinite(s) and s > 0.0) for s in p.block_size):
+    if any(not (math.isfinite(s) and s > 0.0) for s in p.block_size):
         raise InvalidParameters(f"block_size must be three positive lengths in m, got {p.block_size!r}")
     x_min, x_max = p.screw_stroke
+    if not (math.isfinite(x_min) and math.isfinite(x_max)):
+        raise InvalidParameters(f"screw_stroke must be two finite positions in m, got {p.screw_stroke!r}")
     reach = 0.5 * p.L3 * math.tan(phi2_max)
     need = (lower[0] - reach, upper[0] + reach)
     if not (x_min <= need[0] and need[1] <= x_max):

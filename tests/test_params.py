@@ -64,7 +64,7 @@ def test_params_are_frozen_and_hashable():
         ({"block_size": (0.1, 0.0, 0.1)}, "block_size must be three positive lengths"),
         ({"screw_stroke": (-0.1, 2.0)}, "screw_stroke .* must cover every in-limit"),
         ({"viscous_friction": (0.0, -1.0, 0.0, 0.0, 0.0)}, "viscous_friction entries must be finite and ≥ 0"),
-        ({"velocity_limits": (1.0, 1.0, 0.0, 1.0, 1.0)}, "velocity_limits must hold 5 positive values"),
+        ({"velocity_limits": (1.0, 1.0, 0.0, 1.0, 1.0)}, "velocity_limits must hold 5 positive finite values"),
     ],
 )
 def test_bad_values_are_refused_with_their_name(changes, match):
@@ -130,3 +130,42 @@ def test_derived_nut_and_block_masses():
 def test_link_index_checked():
     with pytest.raises(InvalidParameters, match="link index must be 1..5, got 6"):
         REFERENCE.link(6)
+
+
+def test_lists_and_arrays_become_tuples_so_params_stay_hashable_and_immutable():
+    masses = [0.0, 83.025, 21.333, 8.022, 9.120]
+    from_list = REFERENCE.replace(link_masses=masses, q_lower=np.array(REFERENCE.q_lower),
+                                  link_inertias=np.array(REFERENCE.link_inertias), L0=np.float64(1.085),
+                                  gravity=np.int64(9))
+    assert isinstance(from_list.link_masses, tuple) and isinstance(from_list.link_inertias[4][2], tuple)
+    assert type(from_list.L0) is float and from_list.gravity == 9.0
+    masses[1] = -5.0  # the caller's list is not shared: validation cannot be bypassed this way
+    assert from_list.link_masses[1] == 83.025
+    assert from_list == REFERENCE.replace(gravity=9.0) and hash(from_list) == hash(REFERENCE.replace(gravity=9.0))
+
+
+@pytest.mark.parametrize(
+    ("changes", "match"),
+    [
+        ({"L0": True}, "L0 must be a number, got True"),
+        ({"nut_block_mass": "2.5"}, "nut_block_mass must be a number, got '2.5'"),
+        ({"block_size": "abc"}, r"block_size must be numbers of shape \(3,\), got 'abc'"),
+        ({"link_coms": REFERENCE.link_coms[:4]}, r"link_coms must have 5 entries .* got shape \(4, 3\)"),
+        ({"link_inertias": [[1.0, 2.0]] * 5}, r"link_inertias must have 5 entries .* got shape \(5, 2\)"),
+        ({"velocity_limits": (math.inf,) * 5}, "velocity_limits must hold 5 positive finite values"),
+        ({"effort_limits": (1.0, 1.0, math.nan, 1.0, 1.0)}, "effort_limits must hold 5 positive finite values"),
+        ({"screw_stroke": (math.nan, 3.0)}, "screw_stroke must be two finite positions in m, got"),
+    ],
+)
+def test_wrong_types_and_shapes_are_refused_with_their_name(changes, match):
+    with pytest.raises(InvalidParameters, match=match):
+        REFERENCE.replace(**changes)
+
+
+def test_unknown_field_and_non_integer_link_index_are_refused():
+    with pytest.raises(InvalidParameters, match=r"unknown parameter\(s\) \['L2'\]; valid names: \['L0', 'L1', 'L3'"):
+        REFERENCE.replace(L2=1.0)
+    with pytest.raises(InvalidParameters, match="link index must be 1..5, got 1.0"):
+        REFERENCE.link(1.0)  # type: ignore[arg-type]
+    with pytest.raises(InvalidParameters, match=r"x: mass, COM and inertia must be numeric, got mass='a'"):
+        check_inertia("x", "a", np.zeros(3), np.eye(3))  # type: ignore[arg-type]
