@@ -20,8 +20,9 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from ._checks import as_finite_float, as_matrix, as_vector
+from ._checks import as_finite_float, as_vector
 from .errors import ConvergenceError, InvalidInput
+from .kinematics.inverse import check_rigid_transform
 from .robot import Robot
 
 __all__ = ["IKResult", "solve"]
@@ -51,14 +52,9 @@ class IKResult:
 
 
 def _target_se3(target: Any) -> pin.SE3:
-    if isinstance(target, pin.SE3):
-        return target.copy()
-    T = as_matrix(target, (4, 4), "target")
-    R = T[:3, :3]
-    if np.max(np.abs(R.T @ R - np.eye(3))) > 1e-9 or abs(np.linalg.det(R) - 1.0) > 1e-9 or \
-            np.max(np.abs(T[3] - [0.0, 0.0, 0.0, 1.0])) > 1e-12:
-        raise InvalidInput("target must be a rigid transform (orthonormal R with det +1, last row [0, 0, 0, 1])")
-    return pin.SE3(R.copy(), T[:3, 3].copy())
+    # an SE3 is checked too: pinocchio stores NaN or a non-orthonormal rotation without complaint
+    T = check_rigid_transform(target, 1e-9, "target")
+    return pin.SE3(T[:3, :3].copy(), T[:3, 3].copy())
 
 
 def _weights(weights: Any) -> Array:
@@ -108,7 +104,8 @@ def solve(
         :class:`IKResult`.
 
     Raises:
-        InvalidInput: bad target, q0, weights, frame name, tol, damping or max_iter.
+        InvalidInput: bad target (NaN/inf, not orthonormal to 1e-9, det ≠ 1, last row ≠ [0, 0, 0, 1];
+            a ``pinocchio.SE3`` too), q0, weights, frame name, tol, damping or max_iter.
         ConvergenceError: no convergence within ``max_iter`` (or a stall); the message gives the
             iterations and residual, and its ``result`` attribute holds the :class:`IKResult`.
     """
@@ -119,8 +116,9 @@ def solve(
     tol, damping = as_finite_float(tol, "tol"), as_finite_float(damping, "damping")
     if tol <= 0.0 or damping <= 0.0:
         raise InvalidInput(f"tol and damping must be > 0, got tol={tol!r}, damping={damping!r}")
-    if not isinstance(max_iter, int) or max_iter < 1:
+    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
         raise InvalidInput(f"max_iter must be a positive integer, got {max_iter!r}")
+    max_iter = int(max_iter)
     q = robot.neutral() if q0 is None else robot.check_q(q0, "q0").copy()
     lower, upper = np.array(model.lowerPositionLimit), np.array(model.upperPositionLimit)
     if robot.params is not None:  # the hybrid robot: SPEC's limits, ±inf for φ4, φ5

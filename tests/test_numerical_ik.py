@@ -98,12 +98,22 @@ def test_bad_inputs(robot) -> None:
         numerical_ik.solve(robot, T, q0=[0.0, 0.0])
     bad = T.copy()
     bad[:3, :3] *= 2.0
-    with pytest.raises(InvalidInput, match=r"target must be a rigid transform"):
+    with pytest.raises(InvalidInput, match=r"target's rotation block is not orthonormal: max \|RᵀR − I\| = 3 "):
         numerical_ik.solve(robot, bad)
+    # a pinocchio.SE3 is not validated by pinocchio: NaN and a scaled rotation must be refused too
+    with pytest.raises(InvalidInput, match=r"target must be finite; entry \(0, 3\) is nan"):
+        numerical_ik.solve(robot, pin.SE3(np.eye(3), np.array([np.nan, 0.0, 0.0])))
+    with pytest.raises(InvalidInput, match=r"target's rotation block is not orthonormal"):
+        numerical_ik.solve(robot, pin.SE3(2.0 * np.eye(3), np.zeros(3)))
+    with pytest.raises(InvalidInput, match=r"target's rotation block has det = -1"):
+        numerical_ik.solve(robot, np.diag([1.0, 1.0, -1.0, 1.0]))
     with pytest.raises(InvalidInput, match=r"tol and damping must be > 0"):
         numerical_ik.solve(robot, T, tol=-1.0)
-    with pytest.raises(InvalidInput, match=r"max_iter must be a positive integer"):
-        numerical_ik.solve(robot, T, max_iter=0)
+    for bad_count in (0, True, 2.0):
+        with pytest.raises(InvalidInput, match=r"max_iter must be a positive integer, got"):
+            numerical_ik.solve(robot, T, max_iter=bad_count)
+    # a numpy integer is an integer
+    assert numerical_ik.solve(robot, T, [0.45, 0.15, 0.45, 0.35, -0.75], max_iter=np.int64(50)).converged
 
 
 def test_generic_arm_ur5() -> None:

@@ -48,25 +48,32 @@ class ApproximateIK:
     reachable_T: Array
 
 
-def check_rigid_transform(T: Any, tol: float = 1e-9) -> Array:
+def check_rigid_transform(T: Any, tol: float = 1e-9, name: str = "T") -> Array:
     """Return ``T`` as a float 4×4 rigid transform or raise :class:`InvalidInput`.
 
     Args:
         T: homogeneous transform, shape (4, 4); a ``pinocchio.SE3`` is accepted too.
         tol: tolerance on orthonormality, det R = 1 and the last row [0, 0, 0, 1].
+        name: the argument's name in error messages.
     """
     if hasattr(T, "homogeneous"):
         T = T.homogeneous
-    T = as_matrix(T, (4, 4), "T")
+    T = as_matrix(T, (4, 4), name)
     R = T[:3, :3]
     if np.max(np.abs(T[3] - [0.0, 0.0, 0.0, 1.0])) > tol:
-        raise InvalidInput(f"T is not a homogeneous transform: its last row is {T[3].tolist()}, expected [0, 0, 0, 1]")
+        raise InvalidInput(
+            f"{name} is not a homogeneous transform: its last row is {T[3].tolist()}, expected [0, 0, 0, 1]"
+        )
     orthogonality = float(np.max(np.abs(R.T @ R - np.eye(3))))
     if orthogonality > tol:
-        raise InvalidInput(f"T's rotation block is not orthonormal: max |RᵀR − I| = {orthogonality:.3g} > {tol:.3g}")
+        raise InvalidInput(
+            f"{name}'s rotation block is not orthonormal: max |RᵀR − I| = {orthogonality:.3g} > {tol:.3g}"
+        )
     det = float(np.linalg.det(R))
     if abs(det - 1.0) > tol:
-        raise InvalidInput(f"T's rotation block has det = {det:.6g}; a rotation needs det = +1 (reflections refused)")
+        raise InvalidInput(
+            f"{name}'s rotation block has det = {det:.6g}; a rotation needs det = +1 (reflections refused)"
+        )
     return T
 
 
