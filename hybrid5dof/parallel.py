@@ -13,8 +13,8 @@ The map is singular when the rod turns parallel to the screws (|φ2| → 90°): 
 :class:`SingularConfiguration`. Configurations beyond 90° cannot be reached by the
 mechanism either (the turntable would have to pass through the singularity).
 
-Every function is vectorised: arguments broadcast together (any shapes), scalars in
-give Python floats out. Efforts: F = (F1, F2) nut forces [N]; τ = (τ1 [N], τ2 [N·m])
+Every function is vectorised: arguments broadcast together (any shapes; shapes that do not
+broadcast raise :class:`~hybrid5dof.errors.InvalidInput`), scalars in give Python floats out. Efforts: F = (F1, F2) nut forces [N]; τ = (τ1 [N], τ2 [N·m])
 the equivalent joint efforts of φ1, φ2, related by virtual work τ = (∂X/∂φ)ᵀ F.
 """
 
@@ -65,6 +65,31 @@ def _pairs(value: Any, name: str) -> Array:
     if array.ndim == 0 or array.shape[-1] != 2:
         raise InvalidInput(f"{name} must have shape (2,) or (..., 2), got shape {array.shape}")
     return array
+
+
+def _broadcast(first: Array, first_name: str, second_shape: tuple[int, ...], second_name: str) -> None:
+    """Raise :class:`InvalidInput` unless ``first`` and an array of ``second_shape`` broadcast."""
+    try:
+        np.broadcast_shapes(first.shape, second_shape)
+    except ValueError as exc:
+        raise InvalidInput(
+            f"{first_name} of shape {first.shape} and {second_name} of shape {second_shape} do not broadcast "
+            f"together (numpy broadcasting rules)"
+        ) from exc
+
+
+def _map_pairs(phi2: Any, pairs: Any, name: str, matrices: Any, transpose: bool) -> Array:
+    """Apply the 2×2 map ``matrices(phi2)`` (or its transpose) to ``pairs`` of shape S + (2,)."""
+    vectors = _pairs(pairs, name)
+    phi2_array = _finite(phi2, "phi2")
+    try:
+        np.broadcast_shapes(phi2_array.shape, vectors.shape[:-1])
+    except ValueError as exc:
+        raise InvalidInput(
+            f"{name} of shape {vectors.shape} does not match phi2 of shape {phi2_array.shape}: "
+            f"it must have shape phi2.shape + (2,) (numpy broadcasting allowed)"
+        ) from exc
+    return np.einsum("...ji,...j->...i" if transpose else "...ij,...j->...i", matrices(phi2_array), vectors)
 
 
 def _out(array: Array) -> Any:
@@ -137,7 +162,9 @@ def to_actuators(phi1: Any, phi2: Any, params: Params | None = None, *, check: b
     """
     p = _params(params)
     phi1 = _finite(phi1, "phi1")
-    half_offset = 0.5 * p.L3 * np.tan(check_singularity(phi2))
+    phi2 = check_singularity(phi2)
+    _broadcast(phi1, "phi1", phi2.shape, "phi2")
+    half_offset = 0.5 * p.L3 * np.tan(phi2)
     X1, X2 = phi1 - half_offset, phi1 + half_offset
     if check:
         check_screw_strokes(X1, X2, p)
@@ -161,6 +188,7 @@ def from_actuators(X1: Any, X2: Any, params: Params | None = None, *, check: boo
     """
     p = _params(params)
     X1, X2 = _finite(X1, "X1"), _finite(X2, "X2")
+    _broadcast(X1, "X1", X2.shape, "X2")
     if check:
         check_screw_strokes(X1, X2, p)
     phi1 = 0.5 * (X1 + X2)
@@ -217,8 +245,7 @@ def actuator_velocities(phi2: Any, phi_dot: Any, params: Params | None = None) -
     Returns:
         (Ẋ1, Ẋ2) [m/s], the broadcast shape (..., 2).
     """
-    phi_dot = _pairs(phi_dot, "phi_dot")
-    return np.einsum("...ij,...j->...i", actuator_jacobian(phi2, params), phi_dot)
+    return _map_pairs(phi2, phi_dot, "phi_dot", lambda a: actuator_jacobian(a, params), transpose=False)
 
 
 def joint_velocities(phi2: Any, X_dot: Any, params: Params | None = None) -> Array:
@@ -231,8 +258,7 @@ def joint_velocities(phi2: Any, X_dot: Any, params: Params | None = None) -> Arr
     Returns:
         (φ̇1 [m/s], φ̇2 [rad/s]), shape (..., 2).
     """
-    X_dot = _pairs(X_dot, "X_dot")
-    return np.einsum("...ij,...j->...i", inverse_actuator_jacobian(phi2, params), X_dot)
+    return _map_pairs(phi2, X_dot, "X_dot", lambda a: inverse_actuator_jacobian(a, params), transpose=False)
 
 
 def actuator_forces(phi2: Any, tau12: Any, params: Params | None = None) -> Array:
@@ -247,8 +273,7 @@ def actuator_forces(phi2: Any, tau12: Any, params: Params | None = None) -> Arra
     Returns:
         (F1, F2) [N] along the screws (positive along −y0, like X), shape (..., 2).
     """
-    tau12 = _pairs(tau12, "tau12")
-    return np.einsum("...ji,...j->...i", inverse_actuator_jacobian(phi2, params), tau12)
+    return _map_pairs(phi2, tau12, "tau12", lambda a: inverse_actuator_jacobian(a, params), transpose=True)
 
 
 def joint_efforts(phi2: Any, F: Any, params: Params | None = None) -> Array:
@@ -261,5 +286,4 @@ def joint_efforts(phi2: Any, F: Any, params: Params | None = None) -> Array:
     Returns:
         (τ1 [N], τ2 [N·m]), shape (..., 2).
     """
-    F = _pairs(F, "F")
-    return np.einsum("...ji,...j->...i", actuator_jacobian(phi2, params), F)
+    return _map_pairs(phi2, F, "F", lambda a: actuator_jacobian(a, params), transpose=True)

@@ -189,6 +189,20 @@ def test_bad_inputs_are_refused() -> None:
         parallel.joint_efforts(0.0, 1.0)
     with pytest.raises(InvalidInput, match=r"phi_dot must be finite"):
         parallel.actuator_velocities(0.0, [0.0, float("nan")])
+    # shapes that do not broadcast: the toolkit's error naming both shapes, not numpy's
+    with pytest.raises(InvalidInput, match=r"phi1 of shape \(2,\) and phi2 of shape \(3,\) do not broadcast"):
+        parallel.to_actuators(np.zeros(2), np.zeros(3))
+    with pytest.raises(InvalidInput, match=r"X1 of shape \(2,\) and X2 of shape \(3,\) do not broadcast"):
+        parallel.from_actuators(np.zeros(2), np.zeros(3), check=False)
+    for function, name in ((parallel.actuator_forces, "tau12"), (parallel.joint_efforts, "F"),
+                           (parallel.actuator_velocities, "phi_dot"), (parallel.joint_velocities, "X_dot")):
+        with pytest.raises(InvalidInput, match=rf"{name} of shape \(2, 2\) does not match phi2 of shape \(3,\)"):
+            function(np.zeros(3), np.zeros((2, 2)))
+    # broadcasting that is allowed: one (τ1, τ2) for three angles, by hand τ1/2 ∓ τ2 cos²φ2/L3
+    phi2 = np.array([0.0, 0.3, -0.6])
+    F = parallel.actuator_forces(phi2, [10.0, 2.0])
+    expected = np.column_stack([5.0 - 2.0 * np.cos(phi2) ** 2 / L3, 5.0 + 2.0 * np.cos(phi2) ** 2 / L3])
+    np.testing.assert_allclose(F, expected, rtol=1e-12)
 
 
 # -- errata: the report's eq. (7) and its ± solution (tests/report_ik.py) -------------------
