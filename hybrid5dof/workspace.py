@@ -54,6 +54,9 @@ METHODS = ("auto", "closed_form", "pinocchio")
 
 _AXES = {"x": 0, "y": 1, "z": 2}
 
+# voxel indices stay below this in magnitude (int64 holds ±9.2e18)
+_MAX_VOXEL_INDEX = 2.0**62
+
 
 @dataclass(frozen=True)
 class WorkspaceCloud:
@@ -285,23 +288,41 @@ def _as_points(points: Any) -> Array:
 
 
 def voxel_count(points: Any, voxel: float) -> int:
-    """Number of cubic voxels of edge ``voxel`` [m] (grid anchored at the origin) holding a point."""
+    """Number of cubic voxels of edge ``voxel`` [m] (grid anchored at the origin) holding a point.
+
+    Args:
+        points: a :class:`WorkspaceCloud` or points [m], shape (M, 3).
+        voxel: voxel edge length [m], > 0 and large enough that every voxel index fits in int64.
+
+    Raises:
+        InvalidInput: bad points, voxel ≤ 0, NaN/inf, or a voxel so small that the indices overflow.
+    """
     h = as_finite_float(voxel, "voxel")
     if h <= 0.0:
         raise InvalidInput(f"voxel must be a positive edge length in m, got {voxel!r}")
     pts = _as_points(points)
     if pts.shape[0] == 0:
         return 0
-    index = np.floor(pts / h).astype(np.int64)
+    largest = float(np.max(np.abs(pts)))
+    with np.errstate(over="ignore"):
+        scaled = pts / h
+    if not np.all(np.isfinite(scaled)) or largest / h >= _MAX_VOXEL_INDEX:
+        raise InvalidInput(
+            f"voxel = {h!r} m is too small for points up to {largest:.6g} m from the origin: the voxel "
+            f"indices overflow; voxel must be > {largest / _MAX_VOXEL_INDEX:.3g} m"
+        )
+    index = np.floor(scaled).astype(np.int64)
     index -= index.min(axis=0)
-    extent = index.max(axis=0) + 1
-    key = (index[:, 0] * extent[1] + index[:, 1]) * extent[2] + index[:, 2]
-    cells = int(np.prod(extent))
+    extent = [int(e) + 1 for e in index.max(axis=0)]
+    cells = extent[0] * extent[1] * extent[2]  # Python int: no overflow
     if cells <= 200_000_000:  # occupancy array: linear time, ≤ 200 MB
+        key = (index[:, 0] * extent[1] + index[:, 1]) * extent[2] + index[:, 2]
         occupied = np.zeros(cells, dtype=bool)
         occupied[key] = True
         return int(np.count_nonzero(occupied))
-    return int(np.unique(key).size)
+    if cells < 2**63:
+        return int(np.unique((index[:, 0] * extent[1] + index[:, 1]) * extent[2] + index[:, 2]).size)
+    return int(np.unique(index, axis=0).shape[0])  # a flat key would overflow int64
 
 
 def volume(points: Any, voxel: float) -> float:

@@ -138,6 +138,12 @@ def test_voxel_count_by_hand():
     pts = np.array([[0.01, 0.01, 0.01], [0.02, 0.03, 0.04], [0.11, 0.0, 0.0], [-0.01, 0.0, 0.0]])
     assert voxel_count(pts, 0.1) == 3  # the first two share voxel (0, 0, 0)
     assert volume(pts, 0.1) == pytest.approx(3e-3)
+    # 1e7 voxels per axis: 1e21 cells overflow a flat int64 key; two distinct voxels, one shared
+    far = np.array([[0.0, 0.0, 0.0], [1e4, 1e4, 1e4], [1e4, 1e4, 1e4 + 1e-4]])
+    assert voxel_count(far, 1e-3) == 2
+    assert voxel_count(far, 1e-5) == 3
+    with pytest.raises(InvalidInput, match=r"voxel = 1e-300 m is too small .* voxel must be > 2\.17e-15 m"):
+        voxel_count(far, 1e-300)
 
 
 def test_contains_sampled_points_and_rejects_outside(params):
