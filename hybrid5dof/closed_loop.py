@@ -37,7 +37,7 @@ from .loop_dynamics import (
     constraint_jacobian,
     selection_matrix,
 )
-from .loop_serial import SerialLoopDynamics
+from .loop_serial import SerialLoopDynamics, check_serial_mass_matrix
 from .params import REFERENCE, Params
 
 __all__ = ["ClosedLoopRobot", "ClosureResidual", "ConstraintForces", "LoopState", "load_closed_loop"]
@@ -187,6 +187,7 @@ class ClosedLoopRobot:
 
     def _check_serial(self, q: Any, check_limits: bool) -> Array:
         q = as_vector(q, 5, "q")
+        lk.check_not_singular(q[None, :])
         if check_limits:
             lk.check_serial_limits(q[None, :], self.params)
         return q
@@ -244,7 +245,10 @@ class ClosedLoopRobot:
     def forward_dynamics(self, q_tree: Any, v_tree: Any, efforts: Any, *, check_limits: bool = True) -> Array:
         """Constrained tree accelerations ``a_tree`` (11,) for actuator efforts (5,).
 
-        Same arguments and errors as :meth:`constrained_dynamics`, without copying λ out.
+        Same arguments and errors as :meth:`constrained_dynamics`, without copying λ out. The
+        tree is frictionless: ``efforts`` are net of the joint friction of ``params`` (the
+        simulator subtracts it), so ``forward_dynamics(inverse_dynamics(...))`` returns the
+        acceleration only when friction is zero.
         """
         q = self._check_tree(q_tree, check_limits)
         v = fast_vector(v_tree, _TREE_SHAPE, "v_tree")
@@ -260,6 +264,11 @@ class ClosedLoopRobot:
     def inverse_dynamics(self, q: Any, v: Any, a: Any, *, check_limits: bool = True) -> Array:
         """Actuator efforts ``[F1, F2, τ3, τ4, τ5]`` (5,) for a serial motion (SPEC §7).
 
+        Includes the serial joint friction of ``params`` (``viscous_friction``,
+        ``coulomb_friction``), mapped by virtual work like the rest: these are the efforts the
+        motors deliver on the plant of ``simulate(..., closed_loop=True)``, which applies that
+        friction. (:meth:`forward_dynamics` is the frictionless tree's response to net efforts.)
+
         Args:
             q: ``[φ1..φ5]`` (5,) [m, rad, m, rad, rad]; v, a: its first and second derivatives.
             check_limits: refuse ``q`` outside the joint limits or screw strokes.
@@ -273,7 +282,10 @@ class ClosedLoopRobot:
         if check_limits:
             lk.check_serial_limits(q[None, :], self.params)
         # efforts = Sᵀ τ_tree = Dᵀ (Gᵀ τ_tree), D = blockdiag((∂X/∂φ)⁻¹, I3): virtual work on Gᵀ τ_tree
-        efforts = self.serial_model().equivalent_efforts(q, v, a)
+        view = self.serial_model()
+        efforts = view.equivalent_efforts(q, v, a)
+        if not view.friction.is_zero:  # the serial joints' friction, which the motors overcome too
+            efforts += view.friction.torque(v)
         c2_l3 = math.cos(float(q[1])) ** 2 / self.params.L3
         tau1, tau2 = float(efforts[0]), float(efforts[1])
         efforts[0], efforts[1] = 0.5 * tau1 - c2_l3 * tau2, 0.5 * tau1 + c2_l3 * tau2
@@ -337,6 +349,7 @@ def load_closed_loop(
 
     Raises:
         InvalidInput: a bad ``params`` type or solver setting.
+        InvalidParameters: a joint moves no inertia (singular mass matrix in serial coordinates).
         ModelError: the description lacks the loop joints or marker frames.
     """
     p = REFERENCE if params is None else params
@@ -357,4 +370,6 @@ def load_closed_loop(
         p, kp=kp, kd=kd, accuracy=float(accuracy), mu=float(mu), max_iter=int(max_iter),
         refinements=None if refinements is None else int(refinements),
     )
-    return ClosedLoopRobot(loop, p)
+    robot = ClosedLoopRobot(loop, p)
+    check_serial_mass_matrix(robot.serial_model())
+    return robot

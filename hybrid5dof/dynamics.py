@@ -52,6 +52,7 @@ __all__ = [
     "mass_matrix_batch",
     "nonlinear_effects_batch",
     "potential_energy_batch",
+    "singular_pivot",
 ]
 
 Array = NDArray[np.float64]
@@ -202,20 +203,35 @@ def check_mass_matrix(robot: Robot, configurations: list[Array] | None = None) -
     dynamics is then undefined (Pinocchio returns NaN). A model singular only at isolated
     configurations would pass; such parameter sets are not physical machines.
     """
-    for q in configurations if configurations is not None else _probe_configurations(robot):
+    probes = _probe_configurations(robot) if configurations is None else [robot.check_q(q) for q in configurations]
+    for q in probes:
         M = np.array(pin.crba(robot.model, robot.data, q))
-        tolerance = 1e-10 * max(float(np.max(np.diag(M))), 1e-300)
-        work = M.copy()
-        for k in range(robot.nv):
-            pivot = work[k, k]
-            if not pivot > tolerance:  # also catches NaN
-                raise InvalidParameters(
-                    f"joint {robot.joint_names[min(k, len(robot.joint_names) - 1)]!r} (velocity index {k}) "
-                    f"gives a singular mass matrix (pivot {pivot:.3g} ≤ {tolerance:.3g} "
-                    f"at q={np.round(q, 6).tolist()}): "
-                    "the bodies it moves carry no inertia along its axis; give them mass/inertia or a rotor inertia"
-                )
-            work[k + 1 :, k + 1 :] -= np.outer(work[k + 1 :, k], work[k, k + 1 :]) / pivot
+        failure = singular_pivot(M)
+        if failure is not None:
+            k, pivot, tolerance = failure
+            raise InvalidParameters(
+                f"joint {robot.joint_names[min(k, len(robot.joint_names) - 1)]!r} (velocity index {k}) "
+                f"gives a singular mass matrix (pivot {pivot:.3g} ≤ {tolerance:.3g} "
+                f"at q={np.round(q, 6).tolist()}): "
+                "the bodies it moves carry no inertia along its axis; give them mass/inertia or a rotor inertia"
+            )
+
+
+def singular_pivot(M: Array) -> tuple[int, float, float] | None:
+    """First pivot of the L D Lᵀ factorisation of ``M`` (n, n) that is ≤ 1e-10·max(diag M).
+
+    Returns:
+        ``(k, pivot, tolerance)`` for the first such index ``k`` (NaN counts as singular), or
+        ``None`` when every pivot is above the tolerance (M positive definite).
+    """
+    tolerance = 1e-10 * max(float(np.max(np.diag(M))), 1e-300)
+    work = np.array(M, dtype=float)
+    for k in range(work.shape[0]):
+        pivot = float(work[k, k])
+        if not pivot > tolerance:  # also catches NaN
+            return k, pivot, tolerance
+        work[k + 1 :, k + 1 :] -= np.outer(work[k + 1 :, k], work[k, k + 1 :]) / pivot
+    return None
 
 
 # -- batched forms ---------------------------------------------------------------------------

@@ -31,7 +31,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._checks import as_batch, as_finite_float, as_vector
-from .errors import JointLimitViolation
+from .errors import JointLimitViolation, SingularConfiguration
+from .parallel import SINGULAR_PHI2
 from .params import JOINT_NAMES, REFERENCE, Params
 
 __all__ = [
@@ -44,6 +45,7 @@ __all__ = [
     "actuator_velocity_bias",
     "actuator_velocity_map",
     "actuators_to_serial",
+    "check_not_singular",
     "check_serial_limits",
     "serial_efforts",
     "serial_to_actuators",
@@ -107,6 +109,21 @@ def check_serial_limits(q: Array, params: Params) -> None:
             )
     x1, x2 = serial_to_actuators(q[:, 0], q[:, 1], params)
     _check_stroke(np.stack([x1, x2], axis=1), params)
+
+
+def check_not_singular(q: Array) -> None:
+    """Raise :class:`SingularConfiguration` if some serial ``q`` (N, 5) has ``|φ2| ≥ 89.9°``.
+
+    There the nut positions ``φ1 ∓ (L3/2) tan φ2`` and the slides ``L3 / (2 cos φ2)`` diverge, so
+    no loop-closed tree state exists (checked also when joint limits are not).
+    """
+    phi2 = q[:, 1]
+    bad = np.flatnonzero(~(np.abs(phi2) < SINGULAR_PHI2))
+    if bad.size:
+        raise SingularConfiguration(
+            f"phi2 = {float(phi2[bad[0]])!r} rad (sample {bad[0]}) is at or beyond the parallel pair's "
+            f"singularity |phi2| ≥ {SINGULAR_PHI2:.6g} rad (89.9°): the nut positions φ1 ∓ (L3/2) tan φ2 diverge"
+        )
 
 
 _LIMIT_CACHE: dict[int, tuple[Params, Array, Array]] = {}
@@ -176,9 +193,11 @@ def tree_configuration(q_serial: Any, params: Params | None = None, *, check_lim
     Raises:
         InvalidInput: wrong shape, NaN or inf.
         JointLimitViolation: out of range (unless ``check_limits=False``).
+        SingularConfiguration: ``|φ2| ≥ 89.9°`` (also with ``check_limits=False``).
     """
     p = _params(params)
     q, batched = as_batch(q_serial, 5, "q_serial")
+    check_not_singular(q)
     if check_limits:
         check_serial_limits(q, p)
     out = _tree_from_serial(q, p)
@@ -279,11 +298,17 @@ def tree_state(
 
     Returns:
         ``(q_tree, v_tree, a_tree)``, each shape (11,), order :data:`TREE_JOINTS`.
+
+    Raises:
+        InvalidInput: wrong shape, NaN or inf.
+        JointLimitViolation: out of range (unless ``check_limits=False``).
+        SingularConfiguration: ``|φ2| ≥ 89.9°`` (also with ``check_limits=False``).
     """
     p = _params(params)
     q = as_vector(q, 5, "q")
     v = as_vector(v, 5, "v")
     a = as_vector(a, 5, "a")
+    check_not_singular(q[None, :])
     if check_limits:
         check_serial_limits(q[None, :], p)
     G = serial_velocity_map(q, p)

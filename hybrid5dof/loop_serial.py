@@ -15,8 +15,8 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from .dynamics import JointFriction, fast_pair, fast_triple, fast_vector
-from .errors import SingularConfiguration
+from .dynamics import JointFriction, fast_pair, fast_triple, fast_vector, singular_pivot
+from .errors import InvalidParameters, SingularConfiguration
 from .loop_dynamics import LoopModel
 from .loop_kinematics import (
     serial_efforts,
@@ -24,15 +24,14 @@ from .loop_kinematics import (
     serial_velocity_map,
     serial_velocity_map_rate,
 )
+from .parallel import SINGULAR_PHI2
 from .params import JOINT_NAMES, Params
 from .robot import load
 
-__all__ = ["SerialLoopDynamics"]
+__all__ = ["SerialLoopDynamics", "check_serial_mass_matrix"]
 
 Array = NDArray[np.float64]
 
-#: |φ2| at and beyond which the parallel pair is singular [rad] (89.9°, as ``hybrid5dof.parallel``).
-_SINGULAR_PHI2 = math.radians(89.9)
 _SHAPE = (5,)
 _ZERO = np.zeros(5)
 _ZERO.flags.writeable = False
@@ -91,10 +90,10 @@ class SerialLoopDynamics:
     @staticmethod
     def _check_phi2(q: Array) -> None:
         phi2 = float(q[1])
-        if not abs(phi2) < _SINGULAR_PHI2:
+        if not abs(phi2) < SINGULAR_PHI2:
             raise SingularConfiguration(
                 f"phi2 = {phi2!r} rad is at or beyond the parallel pair's singularity |phi2| ≥ "
-                f"{_SINGULAR_PHI2:.6g} rad (89.9°): the nut positions φ1 ∓ (L3/2) tan φ2 diverge"
+                f"{SINGULAR_PHI2:.6g} rad (89.9°): the nut positions φ1 ∓ (L3/2) tan φ2 diverge"
             )
 
     def _tree(self, q: Array) -> tuple[Array, Array]:
@@ -159,3 +158,27 @@ class SerialLoopDynamics:
         """Kinetic energy ½ q̇ᵀ M q̇ of the whole machine [J] (rotor inertia included)."""
         q, v = fast_pair(q, v, _SHAPE, _SHAPE)
         return 0.5 * float(v @ self.mass_matrix(q) @ v)
+
+
+def check_serial_mass_matrix(view: SerialLoopDynamics) -> None:
+    """Raise :class:`InvalidParameters` naming the joint if the machine's ``M(q) = Gᵀ M_tree G`` is singular.
+
+    Checked at four in-limit configurations (0 clipped into the limits, and three points spread
+    over the ranges; ±π for the unlimited φ4, φ5). The tree's regularising inertia hides a
+    serial joint that moves no inertia (e.g. a massless link 5 without rotor inertia): the
+    constrained solver would then return an arbitrary acceleration for it instead of failing.
+    """
+    lower, upper = view.params.lower, view.params.upper
+    low = np.where(np.isfinite(lower), lower, -math.pi)
+    high = np.where(np.isfinite(upper), upper, math.pi)
+    pattern = np.array([0.29, 0.71, 0.43, 0.87, 0.13])
+    probes = [np.clip(np.zeros(5), low, high)] + [low + np.roll(pattern, k) * (high - low) for k in range(3)]
+    for q in probes:
+        failure = singular_pivot(view.mass_matrix(q))
+        if failure is not None:
+            k, pivot, tolerance = failure
+            raise InvalidParameters(
+                f"joint {JOINT_NAMES[k]!r} gives the closed-loop machine a singular mass matrix (pivot "
+                f"{pivot:.3g} ≤ {tolerance:.3g} at q={np.round(q, 6).tolist()}): the bodies it moves carry "
+                "no inertia along its axis; give them mass/inertia or a rotor inertia"
+            )

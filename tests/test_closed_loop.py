@@ -309,3 +309,41 @@ def test_baumgarte_stabilisation_closes_an_opened_loop_at_the_set_rate():
     assert e0 == pytest.approx(1e-4, rel=1e-9)
     expected = (1 + 10 * 0.3) * math.exp(-10 * 0.3)
     assert loop.closure_residual(q_tree).position[0] / e0 == pytest.approx(expected, rel=1e-3)
+
+
+def test_a_joint_that_moves_no_inertia_is_refused_not_solved_with_a_fictitious_answer():
+    """Link 5 massless and no rotor on φ5: M is singular in φ5, so a5 is undetermined. The tree's
+    regularising armature would hide it (FD returned an arbitrary a5); load_closed_loop refuses."""
+    zero = ((0.0, 0.0, 0.0),) * 3
+    massless_wrist = REFERENCE.replace(link_masses=(*REFERENCE.link_masses[:4], 0.0),
+                                       link_inertias=(*REFERENCE.link_inertias[:4], zero))
+    with pytest.raises(InvalidParameters, match=r"joint 'phi5' gives the closed-loop machine a singular mass matrix"):
+        load_closed_loop(massless_wrist)
+    # a rotor inertia on φ5 gives it something to accelerate: a5 = τ5 / I_r by hand (nothing else moves with it)
+    rotor = load_closed_loop(massless_wrist.replace(rotor_inertia=(0.0, 0.0, 0.0, 0.0, 0.02)))
+    q, v, a = np.array([0.5, 0.3, 0.6, 0.4, -0.2]), np.zeros(5), np.array([0.0, 0.0, 0.0, 0.0, 3.0])
+    assert rotor.inverse_dynamics(q, v, a)[4] == pytest.approx(0.02 * 3.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("method", ["tree_configuration", "tree_state", "velocity_map", "tree_inverse_dynamics"])
+def test_the_phi2_singularity_is_refused_even_without_limit_checks(loop, method):
+    """At φ2 = 90° the nuts and slides are at infinity: no tree state exists (it returned ~1e15 m)."""
+    q = [0.5, math.pi / 2, 0.6, 0.0, 0.0]
+    args = (q,) if method in ("tree_configuration", "velocity_map") else (q, np.zeros(5), np.zeros(5))
+    with pytest.raises(SingularConfiguration, match=r"phi2 = 1\.5707963267948966 rad \(sample 0\) is at or beyond"):
+        getattr(loop, method)(*args, check_limits=False)
+    assert np.all(np.isfinite(loop.tree_configuration([0.5, math.radians(89.8), 0.6, 0, 0], check_limits=False)))
+
+
+def test_inverse_dynamics_includes_the_serial_joint_friction_by_virtual_work():
+    """Viscous b and Coulomb F_c on the serial joints: the efforts grow by (∂X/∂φ)⁻ᵀ τ_f for the
+    screws and τ_f for φ3..φ5, τ_f = b v + F_c tanh(v / 0.01) written out here."""
+    b, fc = np.array([40.0, 5.0, 30.0, 2.0, 1.0]), np.array([10.0, 2.0, 8.0, 0.5, 0.3])
+    lossy = load_closed_loop(REFERENCE.replace(viscous_friction=tuple(b), coulomb_friction=tuple(fc)))
+    plain = load_closed_loop()
+    q, v, a = np.array([0.5, 0.3, 0.6, 0.4, -0.2]), np.array([0.3, -0.2, 0.1, 0.5, 0.004]), np.ones(5)
+    tau_f = b * v + fc * np.tanh(v / 0.01)
+    extra = lossy.inverse_dynamics(q, v, a) - plain.inverse_dynamics(q, v, a)
+    np.testing.assert_allclose(extra[:2], np.linalg.solve(_screw_jacobian(q[1], REFERENCE.L3).T, tau_f[:2]),
+                               rtol=1e-10, atol=1e-9)
+    np.testing.assert_allclose(extra[2:], tau_f[2:], rtol=1e-10, atol=1e-9)
