@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from ._checks import as_batch
 from .errors import InvalidInput
+from .parallel import check_singularity
 from .params import REFERENCE, Params
 from .robot import Robot
 
@@ -69,7 +70,10 @@ def jacobians(robot: Robot, q: Any, *, part: str = "full", reference: str = "loc
     if part not in JACOBIAN_PARTS:
         raise InvalidInput(f"part must be one of {sorted(JACOBIAN_PARTS)}, got {part!r}")
     qs, batched = as_batch(q, robot.nq, "q")
-    stack = np.stack([robot.jacobian(qi, reference)[JACOBIAN_PARTS[part]] for qi in qs])
+    rows = JACOBIAN_PARTS[part].stop - JACOBIAN_PARTS[part].start
+    stack = np.empty((qs.shape[0], rows, robot.nv))
+    for i, qi in enumerate(qs):
+        stack[i] = robot.jacobian(qi, reference)[JACOBIAN_PARTS[part]]
     return stack if batched else stack[0]
 
 
@@ -90,11 +94,14 @@ def manipulability(robot: Robot, q: Any, *, part: str = "full", reference: str =
 
 def condition_number(robot: Robot, q: Any, *, part: str = "full", reference: str = "local_world_aligned") -> Any:
     """Condition number σmax/σmin ≥ 1 of the Jacobian (``inf`` where σmin = 0); float or (N,)."""
-    sv = singular_values(robot, q, part=part, reference=reference)
+    return _reduce(_condition(singular_values(robot, q, part=part, reference=reference)))
+
+
+def _condition(sv: Array) -> Array:
+    """σmax/σmin of singular values ``sv`` (..., k), ``inf`` where σmin = 0."""
     smallest = sv[..., -1]
-    with np.errstate(divide="ignore"):
-        ratio = np.where(smallest > 0.0, sv[..., 0] / np.where(smallest > 0.0, smallest, 1.0), np.inf)
-    return _reduce(ratio)
+    safe = np.where(smallest > 0.0, smallest, 1.0)
+    return np.where(smallest > 0.0, sv[..., 0] / safe, np.inf)
 
 
 def smallest_singular_value(robot: Robot, q: Any, *, part: str = "full", reference: str = "local_world_aligned") -> Any:
@@ -125,10 +132,7 @@ def manipulability_profile(
     """All three measures along a trajectory ``q`` (N, nq) with a single SVD per sample."""
     qs, _ = as_batch(q, robot.nq, "q")
     sv = singular_values(robot, qs, part=part, reference=reference)
-    smallest = sv[:, -1]
-    with np.errstate(divide="ignore"):
-        condition = np.where(smallest > 0.0, sv[:, 0] / np.where(smallest > 0.0, smallest, 1.0), np.inf)
-    return ManipulabilityProfile(np.prod(sv, axis=1), condition, smallest.copy(), part)
+    return ManipulabilityProfile(np.prod(sv, axis=1), _condition(sv), sv[:, -1].copy(), part)
 
 
 def singularity_distance(q: Any, params: Params | None = None, *, which: str = "serial") -> Any:
@@ -171,10 +175,15 @@ def actuator_map_condition(q: Any, params: Params | None = None) -> Any:
 
     Returns:
         A float ≥ 1 or an (N,) array.
+
+    Raises:
+        InvalidInput: wrong shape, NaN or inf.
+        SingularConfiguration: some |φ2| ≥ 89.9° (:data:`hybrid5dof.parallel.SINGULAR_PHI2`), where
+            the mechanism cannot be (as everywhere in :mod:`hybrid5dof.parallel`).
     """
     p = REFERENCE if params is None else params
     qs, batched = as_batch(q, 5, "q")
-    a = 0.5 * p.L3 / np.cos(qs[:, 1]) ** 2
+    a = 0.5 * p.L3 / np.cos(check_singularity(qs[:, 1])) ** 2
     condition = np.maximum(a, 1.0 / a)
     return condition if batched else float(condition[0])
 

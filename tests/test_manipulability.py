@@ -19,6 +19,7 @@ from conftest import any_q, in_limit_q
 from hypothesis import given
 
 from hybrid5dof import InvalidInput, Robot
+from hybrid5dof.errors import SingularConfiguration
 from hybrid5dof.manipulability import (
     actuator_map_condition,
     condition_number,
@@ -100,6 +101,22 @@ def test_actuator_map_condition_matches_numpy(params, q):
     a = params.L3 / (2 * math.cos(q[1]) ** 2)
     dX_dphi = np.array([[1.0, -a], [1.0, a]])
     assert actuator_map_condition(q) == pytest.approx(np.linalg.cond(dX_dphi), rel=1e-10)
+
+
+def test_actuator_map_condition_refuses_the_singularity():
+    with pytest.raises(SingularConfiguration, match=r"phi2\[1\] = 1\.5708 rad \(90\.0000°\).*< 89\.9°"):
+        actuator_map_condition(np.array([[0.0, 0.2, 0.0, 0.0, 0.0], [0.0, math.pi / 2, 0.0, 0.0, 0.0]]))
+    with pytest.raises(SingularConfiguration, match=r"beyond the parallel-pair singularity"):
+        actuator_map_condition([0.0, 2.0, 0.0, 0.0, 0.0])  # behind the singularity: no mechanism there
+
+
+def test_empty_trajectories_give_empty_measures(robot):
+    empty = np.zeros((0, 5))
+    assert manipulability(robot, empty).shape == (0,)
+    assert condition_number(robot, empty, part="linear").shape == (0,)
+    profile = manipulability_profile(robot, empty)
+    assert profile.manipulability.shape == profile.condition.shape == profile.sigma_min.shape == (0,)
+    assert actuator_map_condition(empty).shape == (0,) and singularity_distance(empty).shape == (0,)
 
 
 def test_rejections(robot):
