@@ -82,3 +82,30 @@ def test_demo_writes_everything(tmp_path, capsys):
         assert html.stat().st_size > 1000
     else:
         assert "animation.html skipped" in text
+
+
+def test_joint_pid_drives_a_plant_with_its_motor_rotors_at_a_stable_default_step(tmp_path, capsys):
+    # without the reflected rotor inertia the motor loop diverged within 2 ms at the old 1 ms step
+    out = tmp_path / "pid"
+    assert main(["simulate", "--controller", "joint-pid", "--duration", "0.05", "--out", str(out), "--json",
+                 "--no-progress"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["metadata"]["dt"] == pytest.approx(1e-4)
+    assert "rotors" in printed["metadata"]["plant"]
+    # the 25/(s+25) prefilter lags the moving saddle start (≈ 0.27 rad on phi2 after 50 ms), but stays bounded
+    assert printed["max_error_overall"] < 0.5
+
+
+def test_joint_pid_refuses_a_step_beyond_its_stability_bound(tmp_path, capsys):
+    code = main(["simulate", "--controller", "joint-pid", "--dt", "1e-3", "--out", str(tmp_path), "--no-progress"])
+    assert code == 2
+    assert "--dt 0.001 s is too large for the independent-joint PID" in capsys.readouterr().err
+
+
+def test_unwritable_output_is_a_one_line_error(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    code = main(["simulate", "--duration", "0.01", "--out", str(blocker), "--no-progress"])
+    assert code == 2
+    error = capsys.readouterr().err
+    assert error.startswith("hybrid5dof simulate: error: cannot write the outputs") and "Traceback" not in error

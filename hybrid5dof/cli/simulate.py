@@ -18,7 +18,19 @@ import numpy as np
 
 from ..errors import InfeasibleTrajectory, InvalidInput
 
-__all__ = ["CONTROLLERS", "TRAJECTORIES", "build_controller", "build_trajectory", "register", "run", "write_outputs"]
+__all__ = [
+    "CONTROLLERS",
+    "DEFAULT_DT",
+    "JOINT_PID_DT",
+    "TRAJECTORIES",
+    "build_controller",
+    "build_trajectory",
+    "export_html",
+    "integration_step",
+    "register",
+    "run",
+    "write_outputs",
+]
 
 TRAJECTORIES = ("saddle", "lissajous")
 CONTROLLERS = ("computed-torque", "pd-gravity", "sliding-mode", "joint-pid")
@@ -92,21 +104,55 @@ def export_html(history: Any, path: Path) -> Path:
     return Path(result) if result is not None else path
 
 
+#: Default integration step [s]; the joint PID's derivative filter (pole ≈ −11197 rad/s) needs less.
+DEFAULT_DT = 1e-3
+JOINT_PID_DT = 1e-4
+
+
+def integration_step(dt: float | None, controller: Any) -> float:
+    """The step [s] to use: ``dt``, or the default for ``controller`` when ``None``.
+
+    A controller with a ``fastest_rate`` [rad/s] (the joint PID) gets :data:`JOINT_PID_DT`
+    by default, and a step beyond explicit Euler's stability bound 2/rate is refused: it
+    would diverge within a few steps.
+
+    Raises:
+        InvalidInput: ``dt`` is too large for the controller's fastest pole.
+    """
+    rate = getattr(controller, "fastest_rate", None)
+    if dt is None:
+        return DEFAULT_DT if rate is None else JOINT_PID_DT
+    if rate is not None and dt * rate > 2.0:
+        raise InvalidInput(
+            f"--dt {dt:g} s is too large for the {controller.name} (fastest pole ≈ −{rate:.0f} rad/s): "
+            f"use --dt ≤ {2.0 / rate:.3g} s (default {JOINT_PID_DT:g} s)"
+        )
+    return dt
+
+
 def run(args: argparse.Namespace, *, progress: bool) -> Any:
-    """Build robot, plant, trajectory and controller from parsed flags and simulate; returns the History."""
+    """Build robot, plant, trajectory and controller from parsed flags and simulate; returns the History.
+
+    The plant is the nominal robot, with ``--mass-error`` applied to its links and, for the
+    joint PID, the motor rotors it drives (``IndependentJointPID.plant_params``: reflected
+    inertia and damping belong to the plant, without them the motor loop is unstable).
+    """
     from ..robot import load
     from ..simulation import mass_perturbed, simulate
 
     robot = load()
-    plant = None
-    if args.mass_error:
-        assert robot.params is not None
-        plant = load(mass_perturbed(robot.params, args.mass_error))
+    assert robot.params is not None
     traj = build_trajectory(args.trajectory)
     controller = build_controller(args.controller, robot, traj, args.kp, args.kd)
+    dt = integration_step(args.dt, controller)
+    plant_params = mass_perturbed(robot.params, args.mass_error) if args.mass_error else robot.params
+    with_rotors = hasattr(controller, "plant_params")
+    if with_rotors:
+        plant_params = controller.plant_params(plant_params)
+    plant = None if plant_params is robot.params else load(plant_params)
     try:
         history = simulate(
-            robot, traj, controller, args.dt, duration=args.duration, integrator=args.integrator, plant=plant,
+            robot, traj, controller, dt, duration=args.duration, integrator=args.integrator, plant=plant,
             closed_loop=args.closed_loop, control_period=args.control_period,
             allow_limit_violations=args.allow_limit_violations, progress=progress,
         )
@@ -114,14 +160,20 @@ def run(args: argparse.Namespace, *, progress: bool) -> Any:
         if "--allow-limit-violations" in str(exc):
             raise
         raise InfeasibleTrajectory(f"{str(exc).rstrip()}\n(pass --allow-limit-violations to run it anyway)") from exc
-    if args.mass_error:
-        history.metadata["plant"] = f"link masses and inertias ×{1.0 + args.mass_error:g} (controller nominal)"
+    parts = [f"link masses and inertias ×{1.0 + args.mass_error:g} (controller nominal)"] if args.mass_error else []
+    if with_rotors:
+        parts.append("motor rotors reflected to the joints (inertia G²J, damping G²b)")
+    if parts:
+        history.metadata["plant"] = "; ".join(parts)
     return history
 
 
 def _run(args: argparse.Namespace) -> int:
     history = run(args, progress=not args.no_progress and not args.json)
-    summary = write_outputs(history, Path(args.out), html=args.html)
+    try:
+        summary = write_outputs(history, Path(args.out), html=args.html)
+    except OSError as exc:  # a file where a directory should be, no permission, disk full...
+        raise InvalidInput(f"cannot write the outputs (--out {args.out!r}, --html {args.html!r}): {exc}") from exc
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
     else:
@@ -133,7 +185,8 @@ def _run(args: argparse.Namespace) -> int:
 
 def add_simulation_flags(parser: argparse.ArgumentParser) -> None:
     """The flags shared by ``simulate`` (and reused by ``demo``)."""
-    parser.add_argument("--dt", type=float, default=1e-3, help="integration step [s] (default 1e-3)")
+    parser.add_argument("--dt", type=float, default=None,
+                        help="integration step [s] (default 1e-3; 1e-4 for joint-pid, whose filter is stiff)")
     parser.add_argument("--integrator", choices=["rk4", "semi-implicit-euler"], default="rk4")
     parser.add_argument("--duration", type=float, default=None, help="simulated time [s] (default: whole trajectory)")
     parser.add_argument("--mass-error", type=float, default=0.0,
