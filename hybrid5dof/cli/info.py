@@ -13,14 +13,25 @@ __all__ = ["register", "summary"]
 
 
 def summary(q: Any = None) -> dict[str, Any]:
-    """Model summary of the reference robot and its tool pose at ``q`` (zeros by default), SI."""
+    """Model summary of the reference robot and its tool pose at ``q``.
+
+    Args:
+        q: [φ1 m, φ2 rad, φ3 m, φ4 rad, φ5 rad], shape (5,); zeros when ``None``.
+
+    Returns:
+        A JSON-ready dict: name, nq, nv, joint names, limits (``None`` for unlimited), the mass
+        carried by φ1 [kg], q, tool position [m] (3,) and rotation (3×3).
+
+    Raises:
+        InvalidInput: q of the wrong shape, NaN or inf.
+    """
     from ..robot import load
 
     robot = load()
     q = np.zeros(robot.nq) if q is None else robot.check_q(q)
     pose = robot.fk(q)
     p = robot.params
-    assert p is not None
+    assert p is not None  # load() always builds the hybrid robot
     return {
         "name": robot.name,
         "nq": robot.nq,
@@ -36,7 +47,9 @@ def summary(q: Any = None) -> dict[str, Any]:
 
 
 def _run(args: argparse.Namespace) -> int:
-    q = np.array(args.q, dtype=float)
+    from .._checks import as_vector
+
+    q = as_vector(args.q, 5, "q (phi1 phi2 phi3 phi4 phi5)").copy()  # before indexing for --mm/--deg
     if args.mm:
         q[[0, 2]] *= 1e-3
     if args.deg:
