@@ -102,10 +102,21 @@ def test_joint_pid_refuses_a_step_beyond_its_stability_bound(tmp_path, capsys):
     assert "--dt 0.001 s is too large for the independent-joint PID" in capsys.readouterr().err
 
 
-def test_unwritable_output_is_a_one_line_error(tmp_path, capsys):
+@pytest.mark.parametrize("command", [["simulate", "--duration", "0.01", "--no-progress"], ["demo", "--no-progress"],
+                                     ["pid-step"]])
+def test_unwritable_output_is_a_one_line_error_before_any_work(tmp_path, capsys, command):
     blocker = tmp_path / "file"
     blocker.write_text("not a directory")
-    code = main(["simulate", "--duration", "0.01", "--out", str(blocker), "--no-progress"])
-    assert code == 2
+    assert main([*command, "--out", str(blocker)]) == 2
     error = capsys.readouterr().err
-    assert error.startswith("hybrid5dof simulate: error: cannot write the outputs") and "Traceback" not in error
+    assert error.startswith(f"hybrid5dof {command[0]}: error: cannot create the output directory --out ")
+    assert "File exists" in error and "Traceback" not in error
+
+
+def test_unwritable_html_is_a_one_line_error(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    code = main(["simulate", "--duration", "0.01", "--out", str(tmp_path / "run"), "--html",
+                 str(blocker / "page.html"), "--no-progress"])
+    assert code == 2
+    assert "cannot write the outputs" in capsys.readouterr().err

@@ -40,7 +40,10 @@ def run_demo(out_dir: str | Path, *, progress: bool = True) -> tuple[Any, dict[s
 
 
 def _run(args: argparse.Namespace) -> int:
+    from .simulate import prepare_output_dir
+
     start = time.perf_counter()
+    prepare_output_dir(args.out)
     history, summary, note = run_demo(args.out, progress=not args.no_progress)
     print("hybrid5dof demo: saddle path, computed torque (Kp = 25, Kd = 10), RK4 at 1 kHz")
     print(history.summary_text())

@@ -19,14 +19,16 @@ def metrics(response: Any) -> dict[str, Any]:
 
 def _run(args: argparse.Namespace) -> int:
     from ..control import pid_step_scenario
+    from .simulate import prepare_output_dir
 
+    if args.out is not None:
+        prepare_output_dir(args.out)
     response = pid_step_scenario(load_torque=args.load, prefilter=not args.no_prefilter)
     info = metrics(response)
     if args.out is not None:
         from ..plots import plot_step_response
 
         out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
         info["files"] = [str(plot_step_response(response, out / "pid_step.png")), str(out / "pid_step.json")]
         (out / "pid_step.json").write_text(json.dumps(info, indent=2))
     if args.json:

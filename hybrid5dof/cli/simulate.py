@@ -27,6 +27,7 @@ __all__ = [
     "build_trajectory",
     "export_html",
     "integration_step",
+    "prepare_output_dir",
     "register",
     "run",
     "write_outputs",
@@ -168,7 +169,22 @@ def run(args: argparse.Namespace, *, progress: bool) -> Any:
     return history
 
 
+def prepare_output_dir(path: str | Path, flag: str = "--out") -> Path:
+    """Create the output directory ``path`` before any long computation; returns it.
+
+    Raises:
+        InvalidInput: it cannot be created (a file is in the way, no permission...).
+    """
+    out = Path(path)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InvalidInput(f"cannot create the output directory {flag} {str(path)!r}: {exc}") from exc
+    return out
+
+
 def _run(args: argparse.Namespace) -> int:
+    prepare_output_dir(args.out)
     history = run(args, progress=not args.no_progress and not args.json)
     try:
         summary = write_outputs(history, Path(args.out), html=args.html)
