@@ -27,7 +27,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from . import loop_kinematics as lk
-from ._checks import as_vector
+from ._checks import as_finite_float, as_vector
 from .dynamics import fast_triple, fast_vector
 from .errors import InvalidInput, JointLimitViolation
 from .loop_dynamics import (
@@ -327,6 +327,10 @@ class ClosedLoopRobot:
         return float(pin.computePotentialEnergy(self.model, self.data, as_vector(q_tree, 11, "q_tree")))
 
 
+def _is_integer(value: Any) -> bool:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
 def load_closed_loop(
     params: Params | None = None,
     *,
@@ -358,13 +362,13 @@ def load_closed_loop(
     kp, kd = (float(x) for x in as_vector(baumgarte, 2, "baumgarte"))
     if kp < 0.0 or kd < 0.0:
         raise InvalidInput(f"baumgarte gains (Kp, Kd) must be ≥ 0, got ({kp}, {kd})")
-    if not (np.isfinite(accuracy) and accuracy > 0.0):
+    if not as_finite_float(accuracy, "accuracy") > 0.0:
         raise InvalidInput(f"accuracy must be > 0, got {accuracy!r}")
-    if not (np.isfinite(mu) and mu > 0.0):
+    if not as_finite_float(mu, "mu") > 0.0:
         raise InvalidInput(f"mu must be > 0 (redundant 6D closures of a planar loop), got {mu!r}")
-    if int(max_iter) != max_iter or max_iter < 1:
+    if not _is_integer(max_iter) or max_iter < 1:
         raise InvalidInput(f"max_iter must be an integer ≥ 1, got {max_iter!r}")
-    if refinements is not None and (int(refinements) != refinements or refinements < 0):
+    if refinements is not None and (not _is_integer(refinements) or refinements < 0):
         raise InvalidInput(f"refinements must be None or an integer ≥ 0, got {refinements!r}")
     loop = build_loop_model(
         p, kp=kp, kd=kd, accuracy=float(accuracy), mu=float(mu), max_iter=int(max_iter),

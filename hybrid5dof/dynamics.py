@@ -30,7 +30,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from ._checks import as_batch, as_vector
-from .errors import InvalidInput, InvalidParameters
+from .errors import InvalidInput, InvalidParameters, SimulationDiverged
 from .params import Params, check_inertia
 
 if TYPE_CHECKING:  # the Robot imports this module; only the type checker needs the name
@@ -39,6 +39,7 @@ if TYPE_CHECKING:  # the Robot imports this module; only the type checker needs 
 __all__ = [
     "DEFAULT_COULOMB_VELOCITY_SCALE",
     "JointFriction",
+    "check_finite_output",
     "check_mass_matrix",
     "check_model_inertias",
     "coriolis_matrix_batch",
@@ -114,6 +115,20 @@ def fast_triple(
     except AttributeError:
         pass
     return as_vector(q, q_shape[0], "q"), as_vector(v, v_shape[0], "v"), as_vector(w, v_shape[0], w_name)
+
+
+def check_finite_output(out: Array, what: str, q: Array, v: Array) -> Array:
+    """Return ``out`` if finite, else raise :class:`SimulationDiverged` naming the state.
+
+    Finite inputs can still overflow (bias forces grow like v², so |v| ≳ 1e150 gives inf and
+    ABA then NaN); one float sum catches NaN/inf cheaply, confirmed entry-wise.
+    """
+    if not _isfinite(sum(out.tolist())) and not np.isfinite(out).all():
+        raise SimulationDiverged(
+            f"{what} is not finite ({out.tolist()}) at q={q.tolist()}, v={v.tolist()}: "
+            "the state overflows double precision"
+        )
+    return out
 
 
 def _nonnegative_vector(value: Any, size: int, name: str) -> Array:

@@ -75,7 +75,7 @@ def load_example(name: str, *, with_geometry: bool = True) -> Robot:
         InvalidInput: unknown name (the message lists the available ones).
         ModelError: example-robot-data missing or its files unreadable.
     """
-    if name not in EXAMPLES:
+    if not isinstance(name, str) or name not in EXAMPLES:
         raise InvalidInput(f"unknown example robot {name!r}; available: {sorted(EXAMPLES)}")
     spec = EXAMPLES[name]
     robots = example_robots_dir()

@@ -18,7 +18,15 @@ from numpy.typing import NDArray
 
 from . import description
 from ._checks import as_vector
-from .dynamics import JointFriction, check_mass_matrix, check_model_inertias, fast_pair, fast_triple, fast_vector
+from .dynamics import (
+    JointFriction,
+    check_finite_output,
+    check_mass_matrix,
+    check_model_inertias,
+    fast_pair,
+    fast_triple,
+    fast_vector,
+)
 from .errors import InvalidInput, ModelError
 from .params import JOINT_NAMES, REFERENCE, Params, check_inertia
 
@@ -60,7 +68,7 @@ class Robot:
         name: a human-readable name.
 
     Raises:
-        ModelError: the tool frame does not exist in the model.
+        ModelError: ``model`` is not a Pinocchio model, or the tool frame does not exist in it.
     """
 
     def __init__(
@@ -73,6 +81,8 @@ class Robot:
         params: Params | None = None,
         name: str | None = None,
     ) -> None:
+        if not isinstance(model, pin.Model):
+            raise ModelError(f"model must be a pinocchio.Model, got {type(model).__name__}")
         tool_frame_id = _find_frame(model, tool_frame)
         if tool_frame_id is None:
             frames = sorted({f.name for f in model.frames})
@@ -260,17 +270,21 @@ class Robot:
         tau = pin.rnea(self.model, self.data, q, v, a)
         if not self.friction.is_zero:
             tau += self.friction.torque(v)
-        return tau
+        return check_finite_output(tau, "inverse dynamics", q, v)
 
     def forward_dynamics(self, q: Any, v: Any, tau: Any) -> Array:
         """Joint accelerations a = M⁻¹(τ − τ_f(v) − C v − g) (ABA), shape (nv,) [m/s² or rad/s²].
 
         The exact inverse of :meth:`inverse_dynamics`, friction included.
+
+        Raises:
+            InvalidInput: wrong shape, NaN or inf in an argument.
+            SimulationDiverged: the result overflows (e.g. |v| ≳ 1e150); the message names the state.
         """
         q, v, tau = fast_triple(q, v, tau, self._q_shape, self._v_shape, "tau")
         if not self.friction.is_zero:
             tau = tau - self.friction.torque(v)
-        return pin.aba(self.model, self.data, q, v, tau)
+        return check_finite_output(pin.aba(self.model, self.data, q, v, tau), "forward dynamics", q, v)
 
     def kinetic_energy(self, q: Any, v: Any) -> float:
         """Kinetic energy T = ½ vᵀ M(q) v [J] (rotor inertia included)."""

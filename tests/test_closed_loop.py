@@ -256,6 +256,12 @@ def test_invalid_parameters_and_settings_are_refused():
         load_closed_loop(max_iter=0)
     with pytest.raises(InvalidInput, match=r"refinements must be None or an integer ≥ 0, got -1"):
         load_closed_loop(refinements=-1)
+    with pytest.raises(InvalidInput, match=r"accuracy must be numeric, got 'tight'"):
+        load_closed_loop(accuracy="tight")  # type: ignore[arg-type]
+    with pytest.raises(InvalidInput, match=r"mu must be finite"):
+        load_closed_loop(mu=math.inf)
+    with pytest.raises(InvalidInput, match=r"max_iter must be an integer ≥ 1, got 'a'"):
+        load_closed_loop(max_iter="a")  # type: ignore[arg-type]
 
 
 def test_dynamics_refuse_bad_input(loop):

@@ -131,3 +131,7 @@ def test_bad_tables_are_refused():
         build_robot([DHLink(0, 0, 0, 0, "revolute", "j"), DHLink(0, 0, 0, 0, "revolute", "j")])
     with pytest.raises(InvalidParameters, match="triangle inequality"):
         build_robot([DHLink(0, 0, 0, 0, "revolute", "j", mass=1.0, inertia=((1, 0, 0), (0, 1, 0), (0, 0, 3)))])
+    with pytest.raises(ModelError, match="DH row name must be a string, got 3"):
+        DHLink(0, 0, 0, 0, "revolute", 3)  # type: ignore[arg-type]
+    with pytest.raises(ModelError, match=r"gravity must be a finite 3-vector in m/s²: gravity must have shape \(3,\)"):
+        build_robot([DHLink(0, 0, 0, 0, "revolute", "j")], gravity=(0.0, -9.81))

@@ -14,7 +14,7 @@ import hybrid5dof
 from hybrid5dof import dynamics
 from hybrid5dof.dh import chain_transforms, hybrid_dh_table
 from hybrid5dof.dynamics import JointFriction
-from hybrid5dof.errors import InvalidInput, InvalidParameters
+from hybrid5dof.errors import InvalidInput, InvalidParameters, SimulationDiverged
 from hybrid5dof.params import REFERENCE
 
 LOSSY = REFERENCE.replace(
@@ -281,3 +281,12 @@ def test_why_validation_matters_pinocchio_gives_nan_or_garbage(robot) -> None:
     with pytest.raises(InvalidParameters, match=r"joint 'phi5' .*singular mass matrix"):
         dynamics.check_mass_matrix(hybrid5dof.Robot(massless, "tool"))
     assert math.isfinite(robot.kinetic_energy(q, v))
+
+
+def test_overflowing_states_raise_instead_of_returning_nan(robot) -> None:
+    """Finite but huge velocities overflow the bias forces (~v²): ABA returned NaN silently."""
+    q = np.array([0.5, 0.3, 0.6, 0.4, -0.2])
+    with pytest.raises(SimulationDiverged, match=r"forward dynamics is not finite .* at q=\[0.5, 0.3"):
+        robot.forward_dynamics(q, np.full(5, 1e200), np.zeros(5))
+    with pytest.raises(SimulationDiverged, match=r"inverse dynamics is not finite"):
+        robot.inverse_dynamics(q, np.full(5, 1e160), np.zeros(5))

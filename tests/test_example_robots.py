@@ -29,6 +29,8 @@ def _state(arm, seed):
 def test_unknown_name_lists_the_available_ones():
     with pytest.raises(InvalidInput, match=r"unknown example robot 'ur6'; available: \[.*'panda'.*'ur5'"):
         load_example("ur6")
+    with pytest.raises(InvalidInput, match=r"unknown example robot \['ur5'\]; available"):
+        load_example(["ur5"])  # type: ignore[arg-type]
 
 
 def test_every_listed_arm_loads_with_meshes():

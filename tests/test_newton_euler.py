@@ -122,3 +122,11 @@ def test_forward_dynamics_inverts_the_reference(lossy_robot, q, v) -> None:
     reference = hybrid_newton_euler(LOSSY, coulomb_velocity_scale=lossy_robot.friction.velocity_scale)
     a = np.array([0.5, -1.0, 2.0, 3.0, -4.0])
     np.testing.assert_allclose(lossy_robot.forward_dynamics(q, v, reference.torques(q, v, a)), a, rtol=0, atol=1e-8)
+
+
+def test_reference_checks_its_inputs(reference: NewtonEuler) -> None:
+    """A NaN or a wrong shape would otherwise give NaN or a numpy reshape error."""
+    with pytest.raises(hybrid5dof.InvalidInput, match=r"qd must be finite; entry \(1,\) is nan"):
+        reference.torques(np.zeros(5), [0, np.nan, 0, 0, 0], np.zeros(5))
+    with pytest.raises(hybrid5dof.InvalidInput, match=r"q must have shape \(5,\), got shape \(4,\)"):
+        reference.torques(np.zeros(4), np.zeros(5), np.zeros(5))

@@ -72,3 +72,5 @@ def test_generic_robot_wrapper():
     assert np.array_equal(robot.q_lower, model.lowerPositionLimit)
     with pytest.raises(ModelError, match="tool frame 'nope' is not in the model"):
         Robot(model, "nope")
+    with pytest.raises(ModelError, match="model must be a pinocchio.Model, got NoneType"):
+        Robot(None, "tool")  # type: ignore[arg-type]

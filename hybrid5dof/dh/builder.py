@@ -8,7 +8,8 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ModelError
+from .._checks import as_vector
+from ..errors import InvalidInput, ModelError
 from ..params import check_inertia
 from ..robot import Robot
 from .table import CONVENTIONS, DHLink, dh_transform
@@ -85,7 +86,10 @@ def build_model(
         raise ModelError("a DH table needs at least one row")
     model = pin.Model()
     model.name = name
-    model.gravity.linear = np.array(gravity, dtype=float)
+    try:
+        model.gravity.linear = as_vector(gravity, 3, "gravity")
+    except InvalidInput as exc:
+        raise ModelError(f"gravity must be a finite 3-vector in m/s²: {exc}") from exc
     geometry = pin.GeometryModel()
     parent_joint, parent_frame = 0, 0
     pending = np.eye(4)  # placement of the next joint relative to the parent joint

@@ -73,6 +73,8 @@ class DHLink:
             value = getattr(self, field_name)
             if not isinstance(value, (int, float, np.floating)) or not np.isfinite(value):
                 raise ModelError(f"DH row {self.name!r}: {field_name} must be a finite number, got {value!r}")
+        if not isinstance(self.name, str):
+            raise ModelError(f"DH row name must be a string, got {self.name!r}")
         if not self.lower < self.upper:
             raise ModelError(f"DH row {self.name!r}: lower limit {self.lower!r} must be < upper limit {self.upper!r}")
 

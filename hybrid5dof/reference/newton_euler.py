@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._checks import as_vector
 from ..dh import DHLink, hybrid_dh_table, modified_dh_transform
 from ..errors import InvalidInput
 from ..params import REFERENCE, Params
@@ -112,7 +113,7 @@ class NewtonEuler:
         Returns:
             τ, shape (n,) [N or N·m].
         """
-        q, qd, qdd = (np.asarray(x, dtype=float).reshape(self.n) for x in (q, qd, qdd))
+        q, qd, qdd = (as_vector(x, self.n, name) for x, name in ((q, "q"), (qd, "qd"), (qdd, "qdd")))
         transforms = [self._link_transform(i, q[i]) for i in range(self.n)]
         omega = np.zeros(3)
         omega_dot = np.zeros(3)
