@@ -26,6 +26,7 @@ from tqdm.auto import tqdm
 
 from ._checks import as_batch, as_finite_float
 from .errors import InvalidInput, ModelError
+from .joint_grid import finite_limits, grid_axes, joint_samples, limits_arg, positive_int
 from .kinematics import inverse_position
 from .params import REFERENCE, Params
 from .robot import Robot
@@ -80,81 +81,6 @@ class WorkspaceCloud:
     def bounds(self) -> tuple[Array, Array]:
         """Axis-aligned bounds ``(min, max)`` of the points [m], each shape (3,)."""
         return self.points.min(axis=0), self.points.max(axis=0)
-
-
-def _finite_limits(lower: Any, upper: Any, n: int) -> tuple[Array, Array]:
-    lo = np.array(lower, dtype=float).reshape(-1)
-    hi = np.array(upper, dtype=float).reshape(-1)
-    if lo.shape != (n,) or hi.shape != (n,):
-        raise InvalidInput(f"joint limits must have shape ({n},), got {lo.shape} and {hi.shape}")
-    if np.any(np.isnan(lo)) or np.any(np.isnan(hi)):
-        raise InvalidInput(f"joint limits must not be NaN, got lower={lo.tolist()}, upper={hi.tolist()}")
-    lo = np.where(np.isinf(lo), -math.pi, lo)  # unlimited joint: one turn (−π, π]
-    hi = np.where(np.isinf(hi), math.pi, hi)
-    if np.any(lo > hi):
-        bad = int(np.argmax(lo > hi))
-        raise InvalidInput(f"joint {bad}: lower limit {float(lo[bad])!r} exceeds upper limit {float(hi[bad])!r}")
-    return lo, hi
-
-
-def _limits_arg(value: Any, n: int, name: str) -> Array:
-    """Joint limits given by the caller: numeric, shape (n,), no NaN (±inf marks unlimited)."""
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"{name} must be numeric, got {value!r}") from exc
-    if array.shape != (n,) or np.any(np.isnan(array)):
-        raise InvalidInput(f"{name} must have shape ({n},) without NaN (±inf = unlimited), got {value!r}")
-    return array
-
-
-def grid_axes(lower: Any, upper: Any, grid: Any) -> list[Array]:
-    """Grid values per joint: ``linspace(lower, upper, n)``; unlimited joints over (−π, π].
-
-    Args:
-        lower: lower limits, shape (nq,) (±inf for unlimited joints).
-        upper: upper limits, shape (nq,).
-        grid: number of values per joint, nq positive integers.
-
-    Returns:
-        One 1-D array per joint.
-    """
-    lo_raw = np.array(lower, dtype=float).reshape(-1)
-    hi_raw = np.array(upper, dtype=float).reshape(-1)
-    counts = _grid_counts(grid, lo_raw.shape[0])
-    lo, hi = _finite_limits(lo_raw, hi_raw, lo_raw.shape[0])
-    axes = []
-    for i, n in enumerate(counts):
-        if np.isinf(lo_raw[i]) or np.isinf(hi_raw[i]):
-            axes.append(np.linspace(-math.pi, math.pi, n + 1)[1:])  # (−π, π]: no duplicate angle
-        else:
-            axes.append(np.linspace(lo[i], hi[i], n))
-    return axes
-
-
-def _grid_counts(grid: Any, n: int) -> tuple[int, ...]:
-    counts = tuple(np.asarray(grid).reshape(-1).tolist())
-    if len(counts) != n or not all(isinstance(c, int) and c >= 1 for c in counts):
-        raise InvalidInput(f"grid must hold {n} positive integers (one per joint), got {grid!r}")
-    return counts
-
-
-def joint_samples(lower: Any, upper: Any, *, samples: int, seed: int | None = None) -> Array:
-    """Uniform random joint samples inside the limits, shape (samples, nq).
-
-    Unlimited joints (±inf) are drawn from (−π, π].
-    """
-    n = np.array(lower, dtype=float).reshape(-1).shape[0]
-    lo, hi = _finite_limits(lower, upper, n)
-    count = _positive_int(samples, "samples")
-    rng = np.random.default_rng(seed)
-    return lo + (hi - lo) * rng.random((count, n))
-
-
-def _positive_int(value: Any, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise InvalidInput(f"{name} must be a positive integer, got {value!r}")
-    return int(value)
 
 
 def _chunks(total: int, chunk: int, progress: bool, desc: str) -> Iterator[tuple[int, int]]:
@@ -217,7 +143,7 @@ def sample_workspace(
         raise InvalidInput(f"method must be one of {list(METHODS)}, got {method!r}")
     if (samples is None) == (grid is None):
         raise InvalidInput("give exactly one of samples=N (random) or grid=(n1, ..., n_nq)")
-    chunk = _positive_int(chunk, "chunk")
+    chunk = positive_int(chunk, "chunk")
     robot_obj, params = _resolve(robot)
     if method == "auto":
         method = "closed_form" if params is not None else "pinocchio"
@@ -232,9 +158,9 @@ def sample_workspace(
         )
     default_lo = params.lower if params is not None else robot_obj.q_lower  # type: ignore[union-attr]
     default_hi = params.upper if params is not None else robot_obj.q_upper  # type: ignore[union-attr]
-    lo_raw = default_lo if lower is None else _limits_arg(lower, nq, "lower")
-    hi_raw = default_hi if upper is None else _limits_arg(upper, nq, "upper")
-    lo, hi = _finite_limits(lo_raw, hi_raw, nq)
+    lo_raw = default_lo if lower is None else limits_arg(lower, nq, "lower")
+    hi_raw = default_hi if upper is None else limits_arg(upper, nq, "upper")
+    lo, hi = finite_limits(lo_raw, hi_raw, nq)
 
     if grid is not None:
         axes = grid_axes(lo_raw, hi_raw, grid)
@@ -252,7 +178,7 @@ def sample_workspace(
             out[start:stop] = _pinocchio_points(robot_obj, q)  # type: ignore[arg-type]
         return WorkspaceCloud(out, n_samples, method, lo, hi)
 
-    count = _positive_int(samples, "samples")
+    count = positive_int(samples, "samples")
     rng = np.random.default_rng(seed)
     out = np.empty((count, 3))
     for start, stop in _chunks(count, chunk, progress, "workspace samples"):
@@ -390,8 +316,8 @@ def cross_section(points: Any, axis: str | int, value: float, thickness: float) 
     """
     if isinstance(axis, str) and axis in _AXES:
         column = _AXES[axis]
-    elif isinstance(axis, int) and not isinstance(axis, bool) and axis in (0, 1, 2):
-        column = axis
+    elif isinstance(axis, (int, np.integer)) and not isinstance(axis, bool) and axis in (0, 1, 2):
+        column = int(axis)
     else:
         raise InvalidInput(f"axis must be one of 'x', 'y', 'z' or 0, 1, 2, got {axis!r}")
     centre = as_finite_float(value, "value")

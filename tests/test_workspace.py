@@ -120,6 +120,22 @@ def test_generic_robot_uses_pinocchio_fk():
         sample_workspace(arm, samples=10, method="closed_form")
 
 
+def test_pinocchio_default_limits_mean_unlimited():
+    """A joint built in code has limits ∓DBL_MAX (Pinocchio's "none"): sampled over one turn, no NaN."""
+    model = pin.Model()
+    joint = model.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "j1")
+    model.appendBodyToJoint(joint, pin.Inertia.FromSphere(1.0, 0.1), pin.SE3.Identity())
+    model.addFrame(pin.Frame("tip", joint, 0, pin.SE3(np.eye(3), np.array([0.7, 0.0, 0.0])), pin.FrameType.OP_FRAME))
+    arm = Robot(model, "tip")
+    cloud = sample_workspace(arm, samples=200, seed=3)
+    q = joint_samples([-math.inf], [math.inf], samples=200, seed=3)[:, 0]
+    assert np.all(np.abs(q) <= math.pi) and np.ptp(q) > 5.0
+    # a 0.7 m link turning about z: the tip is 0.7 (cos q, sin q, 0), by hand
+    np.testing.assert_allclose(cloud.points, 0.7 * np.column_stack([np.cos(q), np.sin(q), 0 * q]), atol=1e-12)
+    axes = grid_axes(arm.q_lower, arm.q_upper, (4,))
+    np.testing.assert_allclose(axes[0], [-math.pi / 2, 0.0, math.pi / 2, math.pi])
+
+
 def test_voxel_volume_converges_to_the_exact_volume(params):
     _, _, V, S = _hand(params)
     assert exact_volume() == pytest.approx(V, rel=1e-12)
@@ -183,6 +199,7 @@ def test_cross_section_is_the_slab():
     expected = cloud.points[np.abs(cloud.points[:, 2] + 1.6) <= 0.01]
     assert slab.shape == expected.shape and np.array_equal(slab, expected) and len(slab) > 0
     assert np.array_equal(cross_section(cloud.points, 0, 0.1, 0.05), cross_section(cloud, "x", 0.1, 0.05))
+    assert np.array_equal(cross_section(cloud, np.int64(0), 0.1, 0.05), cross_section(cloud, "x", 0.1, 0.05))
 
 
 def test_plot_writes_a_png(tmp_path):
@@ -219,6 +236,14 @@ def test_rejections(robot, tmp_path):
         sample_workspace(samples=10, lower=[0, 0, np.nan, 0, 0])
     with pytest.raises(InvalidInput, match=r"joint 2: lower limit 1.0 exceeds upper limit 0.5"):
         sample_workspace(samples=10, lower=[0, 0, 1.0, 0, 0], upper=[1, 1, 0.5, 1, 1])
+    with pytest.raises(InvalidInput, match=r"joint 0: limits \[inf, inf\] are empty"):
+        sample_workspace(samples=10, lower=[np.inf, 0, 0, 0, 0], upper=[np.inf, 1, 1, 1, 1])
+    with pytest.raises(InvalidInput, match=r"joint 1: the range \[-1e\+308, 1e\+308\] is too wide"):
+        joint_samples([0.0, -1e308], [1.0, 1e308], samples=3)
+    with pytest.raises(InvalidInput, match=r"lower must be numeric, got 'ab'"):
+        grid_axes("ab", [1.0, 2.0], (2, 2))
+    with pytest.raises(InvalidInput, match=r"upper must have shape \(2,\) without NaN"):
+        joint_samples([0.0, 0.0], [1.0, 1.0, 1.0], samples=3)
     with pytest.raises(InvalidInput, match=r"robot must be a hybrid5dof.Robot, a hybrid5dof.Params or None, got str"):
         sample_workspace("ur5", samples=10)
     with pytest.raises(InvalidInput, match=r"voxel must be a positive edge length in m, got 0"):
