@@ -75,12 +75,17 @@ def test_fixed_parts_do_not_move_and_ram_follows_phi3(machine: RobotScene) -> No
 
 
 def test_tree_configuration_rejects_bad_input() -> None:
-    with pytest.raises(InvalidInput, match="parallel to the screws"):
+    with pytest.raises(InvalidInput, match="parallel to or past the screws"):
         tree_configuration([0, np.pi / 2, 0, 0, 0])
     with pytest.raises(InvalidInput, match="q"):
         tree_configuration([0, 0, 0])
     with pytest.raises(InvalidInput):
         tree_configuration([0, np.nan, 0, 0, 0])
+    # past 90° the rod would cross the screws (cos φ2 < 0); a full turn later it is fine again
+    with pytest.raises(InvalidInput, match=r"phi2 = 2.0 rad puts the swing rod parallel to or past the screws"):
+        tree_configuration([0, 2.0, 0, 0, 0])
+    np.testing.assert_allclose(tree_configuration([0, 0.3 + 2 * np.pi, 0, 0, 0])[[0, 3]],
+                               tree_configuration([0, 0.3, 0, 0, 0])[[0, 3]], atol=1e-12)
 
 
 def test_bounds_enclose_the_gantry(machine: RobotScene) -> None:
@@ -190,6 +195,20 @@ def test_cli_reports_a_missing_server(capsys: pytest.CaptureFixture[str]) -> Non
 
     assert main(["view", "--zmq-url", "tcp://127.0.0.1:9", "--timeout", "0.3", "--once"]) == 1
     assert "no meshcat server answered" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("flags", "message"), [
+    (["--fps", "0", "--trajectory", "saddle"], "--fps must be a positive number of frames per second, got 0.0"),
+    (["--timeout", "-1"], "--timeout must be a positive number of seconds, got -1.0"),
+    (["--q", "0", "2", "0", "0", "0"], "phi2 = 2.0 rad puts the swing rod parallel to or past the screws"),
+])
+def test_cli_refuses_bad_values_before_starting_a_server(capsys: pytest.CaptureFixture[str], flags: list[str],
+                                                        message: str) -> None:
+    from hybrid5dof.cli import main
+
+    assert main(["view", "--once", *flags]) == 2
+    error = capsys.readouterr().err
+    assert message in error and "meshcat viewer:" not in capsys.readouterr().out
 
 
 def test_taken_port_is_a_clear_error() -> None:

@@ -20,16 +20,43 @@ __all__ = ["TRAJECTORIES", "register", "run"]
 TRAJECTORIES = ("saddle", "lissajous")
 
 
+def _outside_limits(q: np.ndarray) -> str | None:
+    """A note naming the joints of ``q`` outside the reference limits, or ``None``."""
+    from ..params import JOINT_NAMES, REFERENCE
+
+    lower, upper = np.array(REFERENCE.q_lower), np.array(REFERENCE.q_upper)
+    bad = [f"{name} = {value:.4g} not in [{lo:.4g}, {hi:.4g}]"
+           for name, value, lo, hi in zip(JOINT_NAMES, q, lower, upper, strict=True) if not lo <= value <= hi]
+    return "note: outside the joint limits: " + "; ".join(bad) if bad else None
+
+
+def _check_arguments(args: argparse.Namespace) -> None:
+    """Refuse bad values before a server is started (InvalidInput names the flag and the range)."""
+    from ..errors import InvalidInput
+    from ..viz import tree_configuration
+
+    if not (np.isfinite(args.fps) and args.fps > 0.0):
+        raise InvalidInput(f"--fps must be a positive number of frames per second, got {args.fps!r}")
+    if not (np.isfinite(args.timeout) and args.timeout > 0.0):
+        raise InvalidInput(f"--timeout must be a positive number of seconds, got {args.timeout!r}")
+    if args.trajectory is None:
+        tree_configuration(args.q)  # finite, and the parallel loop can close (|phi2| < 90°)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the command for parsed arguments (see :func:`register`); returns the exit code."""
     from ..viz.live import LiveViewer
 
+    _check_arguments(args)
     with LiveViewer(zmq_url=args.zmq_url, port=args.port, timeout=args.timeout) as viewer:
         print(f"meshcat viewer: {viewer.url}", flush=True)
         if args.trajectory is None:
             q = np.array(args.q, dtype=float)
             viewer.show(q)
             print(f"showing the machine at q = {np.array2string(q, precision=4)}", flush=True)
+            note = _outside_limits(q)
+            if note:
+                print(note, flush=True)
         else:
             from .. import trajectory
 

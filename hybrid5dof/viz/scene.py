@@ -50,14 +50,17 @@ def tree_configuration(q: Any, params: Params | None = None) -> Array:
     (the viewer must also show infeasible motions, e.g. the report's Lissajous path).
 
     Raises:
-        InvalidInput: ``q`` is not a finite 5-vector, or |φ2| is within 1e-6 rad of 90°
-            (the rod is parallel to the screws: the loop cannot close).
+        InvalidInput: ``q`` is not a finite 5-vector, or φ2 is within 1e-6 rad of ±90° or
+            beyond (modulo 2π): the rod is parallel to, or would pass, the screws.
     """
     from ..loop_kinematics import tree_configuration as closed_tree_configuration
 
     q = as_vector(q, 5, "q")
-    if abs(np.cos(q[1])) < 1e-6:
-        raise InvalidInput(f"phi2 = {q[1]!r} rad puts the swing rod parallel to the screws; need |phi2| < pi/2")
+    if np.cos(q[1]) < 1e-6:  # at ±90° the loop cannot close; beyond it the rod would pass through the screws
+        raise InvalidInput(
+            f"phi2 = {float(q[1])!r} rad puts the swing rod parallel to or past the screws; need |phi2| < pi/2 "
+            "(modulo 2 pi)"
+        )
     return np.asarray(closed_tree_configuration(q, params, check_limits=False), dtype=float)
 
 
