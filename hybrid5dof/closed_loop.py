@@ -249,6 +249,11 @@ class ClosedLoopRobot:
         tree is frictionless: ``efforts`` are net of the joint friction of ``params`` (the
         simulator subtracts it), so ``forward_dynamics(inverse_dynamics(...))`` returns the
         acceleration only when friction is zero.
+
+        Accuracy: ~1e-11 relative inside the φ2 limits and up to |φ2| ≈ 70°. With massless legs
+        (``nut_block_mass = 0``) the fictitious-inertia refinement converges slowly near the
+        singularity: measured 2e-9 at 75°, 1e-6 at 80°, 1e-2 at 85° (``check_limits=False``);
+        pass ``refinements=10`` to :func:`load_closed_loop` there (8e-6 at 85°).
         """
         q = self._check_tree(q_tree, check_limits)
         v = fast_vector(v_tree, _TREE_SHAPE, "v_tree")

@@ -145,6 +145,9 @@ class Params:
         viscous_friction: joint viscous friction coefficients (N·s/m or N·m·s/rad), 5.
         coulomb_friction: joint Coulomb friction levels (N or N·m), 5.
         rotor_inertia: reflected rotor inertia per joint (kg or kg·m²), 5 (Pinocchio armature).
+            The serial model puts entry i on φi. The closed-loop machine has motors on the
+            screws, not on φ1, φ2: entry 0 goes on each screw X1 and X2 and entry 1 is unused,
+            so the two models agree (``nut_block_mass = 0``) only when entries 0 and 1 are zero.
         velocity_limits: nominal joint speed ratings (m/s or rad/s), 5 (assumption: the report
             gives none; written to the URDF and reported, never a hard limit of SPEC).
         effort_limits: nominal joint effort ratings (N or N·m), 5 (assumption, as above).

@@ -353,3 +353,28 @@ def test_inverse_dynamics_includes_the_serial_joint_friction_by_virtual_work():
     np.testing.assert_allclose(extra[:2], np.linalg.solve(_screw_jacobian(q[1], REFERENCE.L3).T, tau_f[:2]),
                                rtol=1e-10, atol=1e-9)
     np.testing.assert_allclose(extra[2:], tau_f[2:], rtol=1e-10, atol=1e-9)
+
+
+@given(q=in_limit_q(), v=any_v(), a=any_v())
+@settings(max_examples=20)
+def test_screw_rotor_inertia_adds_I_times_the_nut_acceleration(loop, q, v, a):
+    """rotor_inertia[0] sits on each screw: F_i grows by I_r Ẍ_i, Ẍ_i = φ̈1 ∓ (L3/2)(sec²φ2 φ̈2 +
+    2 sec²φ2 tan φ2 φ̇2²) by hand; entry 1 (no φ2 motor on the machine) changes nothing."""
+    rotor = load_closed_loop(REFERENCE.replace(rotor_inertia=(0.7, 0.4, 0.0, 0.0, 0.0)))
+    c, t = math.cos(q[1]), math.tan(q[1])
+    tan_dd = a[1] / c**2 + 2 * t / c**2 * v[1] ** 2
+    x_dd = np.array([a[0] - REFERENCE.L3 / 2 * tan_dd, a[0] + REFERENCE.L3 / 2 * tan_dd])
+    extra = rotor.inverse_dynamics(q, v, a) - loop.inverse_dynamics(q, v, a)
+    np.testing.assert_allclose(extra[:2], 0.7 * x_dd, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(extra[2:], 0.0, atol=1e-9)
+
+
+@pytest.mark.parametrize("degrees", [-62.7, 70.0])
+def test_massless_legs_forward_dynamics_stays_exact_beyond_the_limits_lissajous_needs(loop_massless, degrees):
+    """The Lissajous path needs |φ2| up to 62.7° (run with limits off): FD ∘ ID = identity there too."""
+    q = np.array([0.8, math.radians(degrees), 0.6, 0.4, -0.2])
+    v, a = np.array([0.3, -0.2, 0.1, 0.5, 0.4]), np.array([0.1, 0.2, -0.3, 0.4, 0.5])
+    q_tree, v_tree, a_tree = loop_massless.tree_state(q, v, a, check_limits=False)
+    efforts = loop_massless.inverse_dynamics(q, v, a, check_limits=False)
+    a_back = loop_massless.forward_dynamics(q_tree, v_tree, efforts, check_limits=False)
+    np.testing.assert_allclose(a_back, a_tree, rtol=0, atol=1e-9 * np.abs(a_tree).max())
