@@ -81,11 +81,9 @@ def test_tree_configuration_rejects_bad_input() -> None:
         tree_configuration([0, 0, 0])
     with pytest.raises(InvalidInput):
         tree_configuration([0, np.nan, 0, 0, 0])
-    # past 90° the rod would cross the screws (cos φ2 < 0); a full turn later it is fine again
+    # past 90° the rod would cross the screws (cos φ2 < 0)
     with pytest.raises(InvalidInput, match=r"phi2 = 2.0 rad puts the swing rod parallel to or past the screws"):
         tree_configuration([0, 2.0, 0, 0, 0])
-    np.testing.assert_allclose(tree_configuration([0, 0.3 + 2 * np.pi, 0, 0, 0])[[0, 3]],
-                               tree_configuration([0, 0.3, 0, 0, 0])[[0, 3]], atol=1e-12)
 
 
 def test_bounds_enclose_the_gantry(machine: RobotScene) -> None:

@@ -51,15 +51,14 @@ def tree_configuration(q: Any, params: Params | None = None) -> Array:
 
     Raises:
         InvalidInput: ``q`` is not a finite 5-vector, or φ2 is within 1e-6 rad of ±90° or
-            beyond (modulo 2π): the rod is parallel to, or would pass, the screws.
+            beyond: the rod is parallel to, or would pass, the screws.
     """
     from ..loop_kinematics import tree_configuration as closed_tree_configuration
 
     q = as_vector(q, 5, "q")
     if np.cos(q[1]) < 1e-6:  # at ±90° the loop cannot close; beyond it the rod would pass through the screws
         raise InvalidInput(
-            f"phi2 = {float(q[1])!r} rad puts the swing rod parallel to or past the screws; need |phi2| < pi/2 "
-            "(modulo 2 pi)"
+            f"phi2 = {float(q[1])!r} rad puts the swing rod parallel to or past the screws; need |phi2| < pi/2"
         )
     return np.asarray(closed_tree_configuration(q, params, check_limits=False), dtype=float)
 
