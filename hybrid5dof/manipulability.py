@@ -26,9 +26,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._checks import as_batch
+from ._resolve import resolve_params
 from .errors import InvalidInput
 from .parallel import check_singularity
-from .params import REFERENCE, Params
+from .params import Params
 from .robot import Robot
 
 __all__ = [
@@ -155,8 +156,7 @@ def singularity_distance(q: Any, params: Params | None = None, *, which: str = "
     """
     if which not in SINGULAR_MAPS:
         raise InvalidInput(f"which must be one of {list(SINGULAR_MAPS)}, got {which!r}")
-    if params is not None and not isinstance(params, Params):
-        raise InvalidInput(f"params must be a hybrid5dof.Params, got {type(params).__name__}")
+    resolve_params(params)
     qs, batched = as_batch(q, 5, "q")
     wrapped = qs[:, 1] - math.pi * np.round(qs[:, 1] / math.pi)  # in [−π/2, π/2]
     distance = 0.5 * math.pi - np.abs(wrapped)
@@ -181,7 +181,7 @@ def actuator_map_condition(q: Any, params: Params | None = None) -> Any:
         SingularConfiguration: some |φ2| ≥ 89.9° (:data:`hybrid5dof.parallel.SINGULAR_PHI2`), where
             the mechanism cannot be (as everywhere in :mod:`hybrid5dof.parallel`).
     """
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     qs, batched = as_batch(q, 5, "q")
     a = 0.5 * p.L3 / np.cos(check_singularity(qs[:, 1])) ** 2
     condition = np.maximum(a, 1.0 / a)

@@ -14,8 +14,9 @@ The map is singular when the rod turns parallel to the screws (|φ2| → 90°): 
 mechanism either (the turntable would have to pass through the singularity).
 
 Every function is vectorised: arguments broadcast together (any shapes; shapes that do not
-broadcast raise :class:`~hybrid5dof.errors.InvalidInput`), scalars in give Python floats out. Efforts: F = (F1, F2) nut forces [N]; τ = (τ1 [N], τ2 [N·m])
-the equivalent joint efforts of φ1, φ2, related by virtual work τ = (∂X/∂φ)ᵀ F.
+broadcast raise :class:`~hybrid5dof.errors.InvalidInput`), scalars in give Python floats out.
+Efforts: F = (F1, F2) nut forces [N]; τ = (τ1 [N], τ2 [N·m]) the equivalent joint efforts of
+φ1, φ2, related by virtual work τ = (∂X/∂φ)ᵀ F.
 """
 
 from __future__ import annotations
@@ -26,8 +27,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._resolve import resolve_params
 from .errors import InvalidInput, JointLimitViolation, SingularConfiguration
-from .params import REFERENCE, Params
+from .params import Params
 
 __all__ = [
     "SINGULAR_PHI2",
@@ -97,7 +99,7 @@ def _out(array: Array) -> Any:
 
 
 def _params(params: Params | None) -> Params:
-    return REFERENCE if params is None else params
+    return resolve_params(params)
 
 
 def check_singularity(phi2: Any) -> Array:

@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from tqdm.auto import tqdm
 
 from ._checks import as_batch, as_finite_float
+from ._resolve import resolve_params
 from .errors import InvalidInput, ModelError
 from .joint_grid import finite_limits, grid_axes, joint_samples, limits_arg, positive_int
 from .kinematics import inverse_position
@@ -273,7 +274,7 @@ def exact_volume(params: Params | None = None) -> float:
     area is that x-width × (φ1 range); φ3 extrudes it along z:
     ``V = L1 (sin φ2max − sin φ2min) · Δφ1 · Δφ3``.
     """
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     lo, hi = p.lower, p.upper
     return float(p.L1 * (math.sin(hi[1]) - math.sin(lo[1])) * (hi[0] - lo[0]) * (hi[2] - lo[2]))
 
@@ -293,7 +294,7 @@ def contains(points: Any, params: Params | None = None, *, tol: float = 1e-9) ->
     Returns:
         A bool, or a bool array of shape (N,).
     """
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     slack = as_finite_float(tol, "tol")
     if slack < 0.0:
         raise InvalidInput(f"tol must be ≥ 0, got {tol!r}")

@@ -91,3 +91,24 @@ def test_params_are_used():
 def test_bad_input_is_refused(q, match):
     with pytest.raises(InvalidInput, match=match):
         kinematics.forward(q)
+
+
+def test_params_must_be_a_parameter_set(robot):
+    """A Robot or a dict passed as params gets the toolkit's error, not an AttributeError."""
+    from hybrid5dof import parallel, workspace
+
+    q, T = np.zeros(5), kinematics.forward(np.zeros(5))
+    calls = [
+        lambda bad: kinematics.forward(q, bad),
+        lambda bad: kinematics.inverse(T, bad),
+        lambda bad: kinematics.inverse_position([0.0, -1.0, -1.5], params=bad),
+        lambda bad: kinematics.jacobian_base(q, bad),
+        lambda bad: kinematics.jacobian_tool_derivative(q, q, bad),
+        lambda bad: parallel.to_actuators(0.5, 0.1, bad),
+        lambda bad: workspace.contains([0.0, -1.0, -1.5], bad),
+    ]
+    for call in calls:
+        with pytest.raises(InvalidInput, match=r"params must be a hybrid5dof.Params or None .*got dict"):
+            call({"L1": 0.45})
+        with pytest.raises(InvalidInput, match=r"got Robot \(pass robot.params\)"):
+            call(robot)

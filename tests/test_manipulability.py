@@ -125,7 +125,7 @@ def test_rejections(robot):
         manipulability(robot, q, part="rot")
     with pytest.raises(InvalidInput, match=r"which must be one of \['serial', 'actuator'\], got 'parallel'"):
         singularity_distance(q, which="parallel")
-    with pytest.raises(InvalidInput, match=r"params must be a hybrid5dof.Params, got dict"):
+    with pytest.raises(InvalidInput, match=r"params must be a hybrid5dof.Params or None \(the reference\), got dict"):
         singularity_distance(q, {})
     with pytest.raises(InvalidInput, match=r"q must have shape \(5,\) or \(N, 5\), got shape \(3, 4\)"):
         condition_number(robot, np.zeros((3, 4)))

@@ -8,7 +8,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._checks import as_batch
-from ..params import REFERENCE, Params
+from .._resolve import resolve_params
+from ..params import Params
 
 __all__ = ["forward"]
 
@@ -28,7 +29,7 @@ def forward(q: Any, params: Params | None = None) -> NDArray[np.float64]:
     Raises:
         InvalidInput: wrong shape, non-numeric, NaN or inf.
     """
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     qs, batched = as_batch(q, 5, "q")
     phi1, phi2, phi3, phi4, phi5 = qs.T
     psi = phi2 + phi4

@@ -17,8 +17,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._checks import as_finite_float, as_matrix, as_vector
+from .._resolve import resolve_params
 from ..errors import Hybrid5dofError, InvalidInput, UnreachablePose
-from ..params import JOINT_NAMES, REFERENCE, Params
+from ..params import JOINT_NAMES, Params
 from .forward import forward
 from .orientation import nearest_reachable_rotation, orientation_angles
 
@@ -205,7 +206,7 @@ def inverse(
         InvalidInput: a bad seed (shape, NaN/inf, |φ4| or |φ5| > tol·2⁴⁸ rad, where a whole
             turn can no longer be placed to ``tol``) or a bad tol.
     """
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     tol = as_finite_float(tol, "tol")
     if tol <= 0.0:
         raise InvalidInput(f"tol must be > 0, got {tol!r}")

@@ -18,8 +18,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._checks import as_batch, as_finite_float, as_vector
+from .._resolve import resolve_params
 from ..errors import InvalidInput, UnreachablePose
-from ..params import REFERENCE, Params
+from ..params import Params
 from .forward import forward
 
 if TYPE_CHECKING:  # pragma: no cover - typing only (robot.py imports Pinocchio)
@@ -95,7 +96,7 @@ def jacobian_base(q: Any, params: Params | None = None) -> Array:
         InvalidInput: wrong shape, non-numeric, NaN or inf.
     """
     qs, batched = as_batch(q, 5, "q")
-    J = _base(qs, REFERENCE if params is None else params)
+    J = _base(qs, resolve_params(params))
     return J if batched else J[0]
 
 
@@ -109,7 +110,7 @@ def jacobian_tool(q: Any, params: Params | None = None) -> Array:
     Returns:
         Shape (6, 5) or (N, 6, 5), rows [linear; angular] in tool-frame axes.
     """
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     qs, batched = as_batch(q, 5, "q")
     Rt = np.swapaxes(forward(qs, p)[:, :3, :3], 1, 2)
     J = _rotate_rows(Rt, _base(qs, p))
@@ -131,7 +132,7 @@ def jacobian_base_derivative(q: Any, qdot: Any, params: Params | None = None) ->
         Shape (6, 5) or (N, 6, 5), units of ``J0`` per second.
     """
     qs, qdots, batched = _batch_pair(q, qdot)
-    Jd = _base_dot(qs, qdots, REFERENCE if params is None else params)
+    Jd = _base_dot(qs, qdots, resolve_params(params))
     return Jd if batched else Jd[0]
 
 
@@ -149,7 +150,7 @@ def jacobian_tool_derivative(q: Any, qdot: Any, params: Params | None = None) ->
     Returns:
         Shape (6, 5) or (N, 6, 5).
     """
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     qs, qdots, batched = _batch_pair(q, qdot)
     J0 = _base(qs, p)
     omega = np.einsum("nij,nj->ni", J0[:, 3:], qdots)

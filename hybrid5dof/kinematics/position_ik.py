@@ -15,8 +15,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._checks import as_batch
+from .._resolve import resolve_params
 from ..errors import InvalidInput, UnreachablePose
-from ..params import JOINT_NAMES, REFERENCE, Params
+from ..params import JOINT_NAMES, Params
 from .inverse import LIMIT_SLACK
 
 __all__ = ["inverse_position"]
@@ -86,7 +87,7 @@ def inverse_position(
         InvalidInput: wrong shapes, NaN or inf.
         UnreachablePose: only with ``strict``; names the first failing point, joint, value, range.
     """
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     pts, batched = as_batch(points, 3, "points")
     n = pts.shape[0]
     psi_n, phi5_n = _per_point(psi, n, "psi"), _per_point(phi5, n, "phi5")
