@@ -23,7 +23,7 @@ from ..params import JOINT_NAMES, Params
 from .forward import forward
 from .orientation import nearest_reachable_rotation, orientation_angles
 
-__all__ = ["LIMIT_SLACK", "ApproximateIK", "check_rigid_transform", "inverse"]
+__all__ = ["LIMIT_SLACK", "ApproximateIK", "check_rigid_transform", "describe_violation", "inverse"]
 
 Array = NDArray[np.float64]
 
@@ -97,21 +97,31 @@ def _place(angle: float, reference: float, lower: float, upper: float) -> float:
     return min(inside, key=lambda v: abs(v - reference)) if inside else value
 
 
+def describe_violation(joint: int, value: float, lower: float, upper: float) -> tuple[str, str]:
+    """Texts for joint ``joint`` (0..4) at ``value`` outside [lower, upper] (m or rad).
+
+    Returns:
+        ``("phi2 = 1.2 rad (68.755°)", "[-0.925025, 0.925025] rad by 0.274975 rad")``: the value
+        (degrees added for angles) and the range with the excess.
+    """
+    excess = lower - value if value < lower else value - upper
+    unit = "m" if joint in (0, 2) else "rad"
+    degrees = f" ({math.degrees(value):.3f}°)" if unit == "rad" else ""
+    return (
+        f"{JOINT_NAMES[joint]} = {value:.6g} {unit}{degrees}",
+        f"[{lower:.6g}, {upper:.6g}] {unit} by {excess:.6g} {unit}",
+    )
+
+
 def _limit_violations(q: Array, lower: Array, upper: Array) -> list[str]:
     """Describe each joint outside its range; values within rounding of a limit are put on it."""
     near = (q >= lower - LIMIT_SLACK) & (q <= upper + LIMIT_SLACK)
     q[near] = np.clip(q[near], lower[near], upper[near])
     messages = []
     for joint in range(5):
-        value = q[joint]
-        if not lower[joint] <= value <= upper[joint]:
-            excess = lower[joint] - value if value < lower[joint] else value - upper[joint]
-            unit = "m" if joint in (0, 2) else "rad"
-            degrees = f" ({math.degrees(value):.3f}°)" if unit == "rad" else ""
-            messages.append(
-                f"{JOINT_NAMES[joint]} = {value:.6g} {unit}{degrees} is outside [{lower[joint]:.6g}, "
-                f"{upper[joint]:.6g}] {unit} by {excess:.6g} {unit}"
-            )
+        if not lower[joint] <= q[joint] <= upper[joint]:
+            value_text, range_text = describe_violation(joint, q[joint], lower[joint], upper[joint])
+            messages.append(f"{value_text} is outside {range_text}")
     return messages
 
 

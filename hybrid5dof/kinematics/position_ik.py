@@ -17,8 +17,8 @@ from numpy.typing import NDArray
 from .._checks import as_batch
 from .._resolve import resolve_params
 from ..errors import InvalidInput, UnreachablePose
-from ..params import JOINT_NAMES, Params
-from .inverse import LIMIT_SLACK
+from ..params import Params
+from .inverse import LIMIT_SLACK, describe_violation
 
 __all__ = ["inverse_position"]
 
@@ -129,12 +129,8 @@ def _raise_first_failure(pts: Array, q: Array, solvable: Array, p: Params) -> No
                 f"arm length L1 = {p.L1:.6g} m by {abs(px) - p.L1:.6g} m"
             )
         for joint in range(5):
-            value = q[index, joint]
-            if not lower[joint] <= value <= upper[joint]:
-                excess = lower[joint] - value if value < lower[joint] else value - upper[joint]
-                unit = "m" if joint in (0, 2) else "rad"
-                extra = f" ({math.degrees(value):.3f}°)" if unit == "rad" else ""
+            if not lower[joint] <= q[index, joint] <= upper[joint]:
+                value_text, range_text = describe_violation(joint, q[index, joint], lower[joint], upper[joint])
                 raise UnreachablePose(
-                    f"point {index} {pts[index].tolist()} m needs {JOINT_NAMES[joint]} = {value:.6g} {unit}{extra}, "
-                    f"outside its range [{lower[joint]:.6g}, {upper[joint]:.6g}] {unit} by {excess:.6g} {unit}"
+                    f"point {index} {pts[index].tolist()} m needs {value_text}, outside its range {range_text}"
                 )
