@@ -36,6 +36,24 @@ def _display(units: list[str]) -> list[tuple[float, str]]:
     return [(1e3, "mm") if u == "m" else (float(np.degrees(1.0)), "deg") for u in units]
 
 
+#: Smallest y-span shown for a joint position [display unit]: a joint that holds still (or
+#: moves by rounding noise, 1e-14) is drawn as a flat line, not as magnified noise.
+_MIN_SPAN = {"mm": 1.0, "deg": 0.1}
+
+
+def _at_least(ax: Any, span: float) -> None:
+    """Widen the y-range of ``ax`` to ``span`` around its centre when it is narrower."""
+    low, high = ax.get_ylim()
+    if high - low < span:
+        centre = 0.5 * (low + high)
+        ax.set_ylim(centre - 0.5 * span, centre + 0.5 * span)
+
+
+def _groups(units: list[str]) -> list[tuple[str, list[int]]]:
+    """Joints grouped by position unit, prismatic first: ``[("m", [0, 2]), ("rad", [1, 3, 4])]``."""
+    return [(unit, [j for j, u in enumerate(units) if u == unit]) for unit in ("m", "rad") if unit in units]
+
+
 def _save(fig: Any, path: str | Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -49,17 +67,36 @@ def _title(history: Any) -> str:
     return f"{meta.get('trajectory', '')} — {meta.get('controller', '')}"
 
 
-def plot_joint_tracking(history: Any, path: str | Path) -> Path:
-    """Each joint's reference and actual position against time (report Fig. 19)."""
+def plot_joint_tracking(history: Any, path: str | Path, *, limits: Any = None) -> Path:
+    """Each joint's reference and actual position against time (report Fig. 19).
+
+    Args:
+        history: a :class:`~hybrid5dof.history.History`.
+        path: the PNG to write.
+        limits: optional ``(q_lower, q_upper)``, each shape (nv,) in SI (±inf = unlimited);
+            finite limits are drawn as red dotted lines.
+    """
     plt = _pyplot()
     n = history.q.shape[1]
+    bounds = None if limits is None else [np.asarray(b, dtype=float).reshape(n) for b in limits]
     fig, axes = plt.subplots(n, 1, figsize=(8, 1.9 * n + 0.6), sharex=True, squeeze=False)
     for j, ((scale, unit), ax) in enumerate(zip(_display(history.units), axes[:, 0], strict=True)):
         ax.plot(history.t, scale * history.q_ref[:, j], "k--", lw=1.2, label="reference")
         ax.plot(history.t, scale * history.q[:, j], lw=1.0, label="actual")
+        _at_least(ax, _MIN_SPAN[unit])
+        if bounds is not None:
+            low, high = ax.get_ylim()
+            for bound in (bounds[0][j], bounds[1][j]):
+                if np.isfinite(bound):
+                    ax.axhline(scale * bound, color="r", lw=0.9, ls=":")
+            ax.set_ylim(low, high)  # a far-away limit must not squash the motion
         ax.set_ylabel(f"{history.joint_names[j]} [{unit}]")
         ax.grid(alpha=0.3)
-    axes[0, 0].legend(loc="best", fontsize=8)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    if bounds is not None and np.any(np.isfinite(bounds)):
+        handles.append(plt.Line2D([], [], color="r", lw=0.9, ls=":"))
+        labels.append("joint limit")
+    axes[0, 0].legend(handles, labels, loc="best", fontsize=8)
     axes[0, 0].set_title(_title(history))
     axes[-1, 0].set_xlabel("t [s]")
     fig.tight_layout()
@@ -67,45 +104,55 @@ def plot_joint_tracking(history: Any, path: str | Path) -> Path:
 
 
 def plot_tracking_errors(history: Any, path: str | Path) -> Path:
-    """Joint errors ``q_ref − q`` (mm / deg) and, when known, the tool position error norm."""
+    """Joint errors ``q_ref − q`` (one panel in mm, one in deg) and, when known, the tool error norm."""
     plt = _pyplot()
     tool = history.tool_error
-    rows = 2 if tool is not None else 1
-    fig, axes = plt.subplots(rows, 1, figsize=(8, 3.2 * rows), sharex=True, squeeze=False)
+    groups = _groups(history.units)
+    rows = len(groups) + (tool is not None)
+    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.8 * rows + 0.4), sharex=True, squeeze=False)
     error = history.error
-    for j, (scale, unit) in enumerate(_display(history.units)):
-        axes[0, 0].plot(history.t, scale * error[:, j], lw=1.0, label=f"{history.joint_names[j]} [{unit}]")
-    axes[0, 0].set_ylabel("joint error")
-    axes[0, 0].legend(loc="best", fontsize=8, ncol=2)
-    axes[0, 0].grid(alpha=0.3)
-    axes[0, 0].set_title(_title(history))
+    for ax, (unit, joints) in zip(axes[:, 0], groups, strict=False):
+        scale, shown = _display([unit])[0]
+        for j in joints:
+            ax.plot(history.t, scale * error[:, j], lw=1.0, label=history.joint_names[j])
+        ax.set_ylabel(f"joint error [{shown}]")
+        ax.legend(loc="best", fontsize=8, ncol=3)
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_title(f"{_title(history)}: tracking error (reference − actual)")
     if tool is not None:
-        axes[1, 0].semilogy(history.t, np.maximum(1e3 * np.linalg.norm(tool, axis=1), 1e-12), lw=1.0)
-        axes[1, 0].set_ylabel("|tool error| [mm]")
-        axes[1, 0].grid(alpha=0.3, which="both")
+        norm = 1e3 * np.linalg.norm(tool, axis=1)
+        ax = axes[-1, 0]
+        if np.any(norm > 0.0):  # zeros (an exact start) have no logarithm: leave gaps, not a fake floor
+            ax.semilogy(history.t, np.where(norm > 0.0, norm, np.nan), lw=1.0)
+        else:
+            ax.plot(history.t, norm, lw=1.0)
+        ax.set_ylabel("|tool error| [mm]")
+        ax.grid(alpha=0.3, which="both")
     axes[-1, 0].set_xlabel("t [s]")
     fig.tight_layout()
     return _save(fig, path)
 
 
 def plot_efforts(history: Any, path: str | Path) -> Path:
-    """Joint efforts and, for the hybrid robot, the screw forces F1, F2."""
+    """Joint forces [N] and torques [N·m] in separate panels and, for the hybrid robot, the screw forces."""
     plt = _pyplot()
-    rows = 2 if history.F is not None else 1
-    fig, axes = plt.subplots(rows, 1, figsize=(8, 3.2 * rows), sharex=True, squeeze=False)
-    for j, unit in enumerate(history.units):
-        axes[0, 0].plot(history.t, history.tau[:, j], lw=1.0,
-                        label=f"{history.joint_names[j]} [{'N' if unit == 'm' else 'N·m'}]")
-    axes[0, 0].set_ylabel("joint effort")
-    axes[0, 0].legend(loc="best", fontsize=8, ncol=2)
-    axes[0, 0].grid(alpha=0.3)
-    axes[0, 0].set_title(_title(history))
+    groups = _groups(history.units)
+    rows = len(groups) + (history.F is not None)
+    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.8 * rows + 0.4), sharex=True, squeeze=False)
+    for ax, (unit, joints) in zip(axes[:, 0], groups, strict=False):
+        for j in joints:
+            ax.plot(history.t, history.tau[:, j], lw=1.0, label=history.joint_names[j])
+        ax.set_ylabel("joint force [N]" if unit == "m" else "joint torque [N·m]")
+        ax.legend(loc="best", fontsize=8, ncol=3)
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_title(f"{_title(history)}: commanded efforts")
     if history.F is not None:
-        axes[1, 0].plot(history.t, history.F[:, 0], lw=1.0, label="F1 (screw S1)")
-        axes[1, 0].plot(history.t, history.F[:, 1], lw=1.0, label="F2 (screw S2)")
-        axes[1, 0].set_ylabel("screw force [N]")
-        axes[1, 0].legend(loc="best", fontsize=8)
-        axes[1, 0].grid(alpha=0.3)
+        ax = axes[-1, 0]
+        ax.plot(history.t, history.F[:, 0], lw=1.0, label="F1 (screw S1)")
+        ax.plot(history.t, history.F[:, 1], lw=1.0, label="F2 (screw S2)")
+        ax.set_ylabel("screw force [N]")
+        ax.legend(loc="best", fontsize=8)
+        ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("t [s]")
     fig.tight_layout()
     return _save(fig, path)
@@ -122,9 +169,11 @@ def plot_tool_path(history: Any, path: str | Path) -> Path:
         ax.plot(ref[:, 0], ref[:, 1], ref[:, 2], "k--", lw=1.2, label="reference")
     ax.plot(actual[:, 0], actual[:, 1], actual[:, 2], lw=1.0, label="actual")
     ax.scatter(*actual[0], color="g", s=20, label="start")
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
-    ax.set_zlabel("z [mm]")
+    points = actual if history.tool_ref is None else np.vstack([actual, 1e3 * history.tool_ref])
+    ax.set_box_aspect(np.maximum(np.ptp(points, axis=0), 1e-3 * max(np.ptp(points), 1.0)))  # equal scale on x, y, z
+    ax.set_xlabel("x [mm]", labelpad=8)
+    ax.set_ylabel("y [mm]", labelpad=8)
+    ax.set_zlabel("z [mm]", labelpad=12)
     ax.legend(loc="best", fontsize=8)
     ax.set_title(_title(history))
     fig.tight_layout()
@@ -152,27 +201,31 @@ def plot_step_response(response: Any, path: str | Path) -> Path:
     axes[1].plot(response.time[window], deviation[window], lw=1.2)
     axes[1].axvline(t_load, color="r", lw=0.8, ls=":")
     axes[1].set_ylabel("θ − r [deg]")
+    axes[1].set_xlabel("t [s] (around the load step)")
     axes[1].grid(alpha=0.3)
     axes[2].plot(response.time, response.voltage, lw=1.0, label="voltage V [V]")
     twin = axes[2].twinx()
     twin.plot(response.time, response.load, "r", lw=1.0, label="load [N·m]")
     twin.set_ylabel("load [N·m]")
     axes[2].set_ylabel("voltage [V]")
+    lines = axes[2].get_lines() + twin.get_lines()
+    axes[2].legend(lines, [line.get_label() for line in lines], loc="center right", fontsize=8)
     axes[2].set_xlabel("t [s]")
     axes[2].grid(alpha=0.3)
     fig.tight_layout()
     return _save(fig, path)
 
 
-def save_all(history: Any, out_dir: str | Path) -> list[Path]:
+def save_all(history: Any, out_dir: str | Path, *, limits: Any = None) -> list[Path]:
     """Write every History figure into ``out_dir`` (created if needed); returns the paths.
 
-    Files: ``joints.png``, ``errors.png``, ``efforts.png``, ``tool_path.png``.
+    Files: ``joints.png``, ``errors.png``, ``efforts.png``, ``tool_path.png``. ``limits``
+    (``(q_lower, q_upper)``, SI) is drawn on the joint plot (see :func:`plot_joint_tracking`).
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     return [
-        plot_joint_tracking(history, out / "joints.png"),
+        plot_joint_tracking(history, out / "joints.png", limits=limits),
         plot_tracking_errors(history, out / "errors.png"),
         plot_efforts(history, out / "efforts.png"),
         plot_tool_path(history, out / "tool_path.png"),

@@ -74,17 +74,27 @@ def build_controller(name: str, robot: Any, traj: Any, kp: float | None = None, 
     raise InvalidInput(f"unknown controller {name!r}; choices: {list(CONTROLLERS)}")
 
 
-def write_outputs(history: Any, out: Path, *, html: str | None = None) -> dict[str, Any]:
+def write_outputs(history: Any, out: Path, *, html: str | None = None, limits: Any = None) -> dict[str, Any]:
     """Write ``history.csv``, ``history.npz``, the PNGs, ``summary.json`` and ``summary.txt``.
+
+    Args:
+        history: the run.
+        out: output directory (created if needed).
+        html: also write a standalone animation to this file.
+        limits: ``(q_lower, q_upper)`` (SI) to draw on ``joints.png``; the reference robot's
+            when ``None`` and the run has its five joints.
 
     Returns:
         The summary dict with an added ``files`` entry (paths as strings).
     """
     from .. import plots
+    from ..params import JOINT_NAMES, REFERENCE
 
+    if limits is None and tuple(history.joint_names) == JOINT_NAMES:
+        limits = (REFERENCE.q_lower, REFERENCE.q_upper)
     out.mkdir(parents=True, exist_ok=True)
     files = [history.to_csv(out / "history.csv"), history.to_npz(out / "history.npz")]
-    files += plots.save_all(history, out)
+    files += plots.save_all(history, out, limits=limits)
     if html is not None:
         files.append(export_html(history, Path(html)))
     summary = history.summary()
