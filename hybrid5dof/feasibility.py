@@ -237,7 +237,10 @@ def _ratings(value: Any, nominal: Array, name: str, nq: int) -> tuple[Array, boo
         if value != "nominal":
             raise InvalidInput(f"{name} must be None, 'nominal' or {nq} positive values, got {value!r}")
         return nominal, True
-    limits = np.asarray(value, dtype=float)
+    try:
+        limits = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"{name} must be None, 'nominal' or {nq} positive values, got {value!r}") from exc
     if limits.shape != (nq,) or np.any(np.isnan(limits)) or np.any(limits <= 0.0):
         raise InvalidInput(f"{name} must hold {nq} positive values (inf = unlimited), got {value!r}")
     return limits, True

@@ -206,6 +206,7 @@ def test_report_is_json_able(lissajous_report):
     ({"velocity_limits": [1.0, 2.0]}, r"velocity_limits must hold 5 positive values"),
     ({"effort_limits": [1.0, -2.0, 1.0, 1.0, 1.0]}, r"effort_limits must hold 5 positive values"),
     ({"velocity_limits": "hard"}, r"velocity_limits must be None, 'nominal' or 5 positive values, got 'hard'"),
+    ({"effort_limits": ["a"] * 5}, r"effort_limits must be None, 'nominal' or 5 positive values, got \['a'"),
 ])
 def test_bad_arguments_are_rejected(robot, kwargs, match):
     with pytest.raises(InvalidInput, match=match):

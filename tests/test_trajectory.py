@@ -274,10 +274,24 @@ def test_unreachable_paths_are_rejected_with_the_time():
     (lambda: traj.circle([0, -1, -1.5], 0.1, 1.0, normal=[0, 0, 0]), r"normal must be a non-zero vector"),
     (lambda: traj.circle([0, -1, -1.5], 0.1, 1.0, start_direction=[0, 0, 2]), r"parallel to normal"),
     (lambda: traj.trapezoidal_scaling(1.0, 0.6), r"blend time must lie in \(0, duration/2\]"),
+    (lambda: traj.quintic("ab", [0.0, 1.0], 1.0), r"q0 must be numeric, got 'ab'"),
+    (lambda: traj.quintic([[0.0], [1.0, 2.0]], [0.0], 1.0), r"q0 must be numeric"),
+    (lambda: traj.trapezoidal([0.0, 0.0], [1.0, 1.0], [1.0, "x"], 1.0), r"v_max must be numeric"),
+    (lambda: traj.waypoint_spline("ab", [0.0, 1.0]), r"times must be numeric, got 'ab'"),
+    (lambda: traj.waypoint_spline([0.0, 1.0], [[0.0], None]), r"waypoints must be numeric"),
+    (lambda: traj.waypoint_spline([0.0, np.nan], [0.0, 1.0]), r"times must be finite"),
 ])
 def test_bad_input_is_rejected(call, match):
     with pytest.raises(InvalidInput, match=match):
         call()
+
+
+def test_scalar_endpoints_are_a_one_joint_move():
+    move = traj.quintic(0.2, 1.2, 2.0)
+    sample = move.joint(1.0)  # midpoint of a quintic: s = 1/2, ṡ = 15/8 / T
+    np.testing.assert_allclose(sample.q, [0.7])
+    np.testing.assert_allclose(sample.qd, [15.0 / 8.0 * 1.0 / 2.0])
+    assert traj.trapezoidal(0.0, 2.0, 1.0, 1.0).duration == pytest.approx(3.0)  # 1 s ramps, 1 s cruise
 
 
 def test_held_orientation_other_than_zero(robot, params):

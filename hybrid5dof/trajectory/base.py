@@ -12,11 +12,11 @@ from typing import Any, NamedTuple, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_finite_float
+from .._checks import as_finite_float, as_matrix
 from ..errors import InvalidInput
 from ..params import REFERENCE, Params
 
-__all__ = ["CartesianTrajectory", "JointSample", "TaskSample", "Trajectory", "as_times"]
+__all__ = ["CartesianTrajectory", "JointSample", "TaskSample", "Trajectory", "as_finite_array", "as_times"]
 
 Array = NDArray[np.float64]
 
@@ -65,6 +65,19 @@ def as_times(t: Any) -> tuple[Array, bool]:
         bad = int(np.argmax(~np.isfinite(times.reshape(-1))))
         raise InvalidInput(f"t must be finite; entry {bad} is {float(times.reshape(-1)[bad])!r}")
     return times.reshape(-1), times.ndim == 1
+
+
+def as_finite_array(value: Any, name: str) -> Array:
+    """``value`` as a finite float array of its own shape.
+
+    Raises:
+        InvalidInput: non-numeric or ragged entries, NaN or inf; the message names ``name``.
+    """
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"{name} must be numeric, got {value!r}") from exc
+    return as_matrix(array, array.shape, name)
 
 
 _Sample = TypeVar("_Sample", JointSample, TaskSample)

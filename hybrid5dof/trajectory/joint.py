@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 
 from .._checks import as_vector
 from ..errors import InvalidInput
-from .base import JointSample, Trajectory
+from .base import JointSample, Trajectory, as_finite_array
 from .timescaling import MIN_DURATION, TimeScaling, named_scaling, trapezoidal_scaling
 
 __all__ = ["JointMove", "quintic", "trapezoidal"]
@@ -18,10 +18,11 @@ Array = NDArray[np.float64]
 
 
 def _endpoints(q0: Any, q1: Any) -> tuple[Array, Array]:
-    start = np.asarray(q0, dtype=float) if np.ndim(q0) == 1 else np.atleast_1d(np.asarray(q0, dtype=float))
+    """Start and end as finite vectors of one size; scalars are one-joint moves."""
+    start, end = (np.atleast_1d(as_finite_array(q, name)) for q, name in ((q0, "q0"), (q1, "q1")))
     if start.ndim != 1 or start.size == 0:
         raise InvalidInput(f"q0 must be a non-empty 1-D joint vector, got shape {start.shape}")
-    return as_vector(start, start.size, "q0"), as_vector(q1, start.size, "q1")
+    return start, as_vector(end, start.size, "q1")
 
 
 class JointMove(Trajectory):
@@ -64,8 +65,8 @@ def quintic(q0: Any, q1: Any, duration: float) -> JointMove:
 
 
 def _positive_limits(value: Any, size: int, name: str) -> Array:
-    limits = np.broadcast_to(np.asarray(value, dtype=float), (size,)) if np.ndim(value) == 0 else value
-    limits = as_vector(limits, size, name)
+    limits = as_finite_array(value, name)
+    limits = as_vector(np.broadcast_to(limits, (size,)) if limits.ndim == 0 else limits, size, name)
     if np.any(limits <= 0.0):
         i = int(np.argmax(limits <= 0.0))
         raise InvalidInput(f"{name}[{i}] must be > 0, got {float(limits[i])!r}")

@@ -8,9 +8,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import BSpline, CubicSpline, make_interp_spline
 
-from .._checks import as_matrix
 from ..errors import InvalidInput
-from .base import JointSample, Trajectory
+from .base import JointSample, Trajectory, as_finite_array
 
 __all__ = ["SPLINE_KINDS", "WaypointSpline", "waypoint_spline"]
 
@@ -71,15 +70,13 @@ def waypoint_spline(times: Any, waypoints: Any, kind: str = "cubic") -> Waypoint
     """
     if kind not in SPLINE_KINDS:
         raise InvalidInput(f"unknown spline kind {kind!r}; choose one of {list(SPLINE_KINDS)}")
-    t = np.asarray(times, dtype=float)
+    t = as_finite_array(times, "times")
     if t.ndim != 1 or t.size < 2:
         raise InvalidInput(f"times must have shape (M,) with M ≥ 2, got shape {t.shape}")
-    t = as_matrix(t, t.shape, "times")
-    points = np.asarray(waypoints, dtype=float)
+    points = as_finite_array(waypoints, "waypoints")
     points = points[:, None] if points.ndim == 1 else points
     if points.ndim != 2 or points.shape[0] != t.size:
         raise InvalidInput(f"waypoints must have shape ({t.size}, nq) to match times, got shape {points.shape}")
-    points = as_matrix(points, points.shape, "waypoints")
     steps = np.diff(t)
     if np.any(steps <= 0.0):
         i = int(np.argmax(steps <= 0.0))
