@@ -72,6 +72,12 @@ class History:
     metadata: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        for name in _ARRAYS:
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, np.ndarray):
+                raise InvalidInput(f"History.{name} must be a numpy array, got {type(value).__name__}")
+        if self.t.ndim != 1:
+            raise InvalidInput(f"History.t must have shape (N,), got {self.t.shape}")
         n = self.t.shape[0]
         nv = self.q.shape[1] if self.q.ndim == 2 else -1
         for name in _ARRAYS:
@@ -84,10 +90,18 @@ class History:
         for name in ("q", "qd", "qdd", "tau", "q_ref", "qd_ref", "qdd_ref"):
             if getattr(self, name).shape != (n, nv):
                 raise InvalidInput(f"History.{name} must have shape ({n}, {nv}), got {getattr(self, name).shape}")
+        for name, shape in (("tool_pose", (n, 4, 4)), ("tool_ref", (n, 3)), ("X", (n, 2)), ("F", (n, 2))):
+            value = getattr(self, name)
+            if value is not None and value.shape != shape:
+                raise InvalidInput(f"History.{name} must have shape {shape}, got {value.shape}")
         if not self.joint_names:
             self.joint_names = [f"q{i + 1}" for i in range(nv)]
         if not self.units:
             self.units = ["rad"] * nv
+        if len(self.joint_names) != nv:
+            raise InvalidInput(f"History.joint_names must name the {nv} joints, got {list(self.joint_names)}")
+        if len(self.units) != nv or any(u not in ("m", "rad") for u in self.units):
+            raise InvalidInput(f"History.units must be {nv} of 'm' or 'rad', got {list(self.units)}")
 
     # -- derived ------------------------------------------------------------------------
     @property

@@ -110,3 +110,19 @@ def test_inconsistent_shapes_are_rejected():
 
 def test_joint_units_of_the_hybrid_robot(robot):
     assert joint_units(robot.model) == ["m", "rad", "m", "rad", "rad"]
+
+
+@pytest.mark.parametrize(("change", "match"), [
+    ({"joint_names": ["only_one"]}, r"History.joint_names must name the 2 joints, got \['only_one'\]"),
+    ({"units": ["m", "deg"]}, r"History.units must be 2 of 'm' or 'rad', got \['m', 'deg'\]"),
+    ({"tool_ref": np.zeros((N, 2))}, r"History.tool_ref must have shape \(401, 3\), got \(401, 2\)"),
+    ({"tool_pose": np.zeros((N, 3))}, r"History.tool_pose must have shape \(401, 4, 4\), got \(401, 3\)"),
+    ({"F": np.zeros((N, 3))}, r"History.F must have shape \(401, 2\)"),
+    ({"t": list(np.linspace(0.0, 1.0, N))}, r"History.t must be a numpy array, got list"),
+])
+def test_inconsistent_names_units_and_optional_shapes_are_rejected(change, match):
+    good = synthetic()
+    fields = {name: getattr(good, name) for name in ("t", "q", "qd", "qdd", "tau", "q_ref", "qd_ref", "qdd_ref",
+                                                     "tool_pose", "tool_ref", "X", "F", "joint_names", "units")}
+    with pytest.raises(InvalidInput, match=match):
+        History(**{**fields, **change})
