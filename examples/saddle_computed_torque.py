@@ -30,7 +30,7 @@ def main(out_dir: str = "out/example") -> None:
         history = simulate(robot, saddle, controller, dt=1e-3, plant=plant, progress=True)
         out.mkdir(parents=True, exist_ok=True)
         history.to_npz(out / f"{label}.npz")
-        figures = plots.save_all(history, out / label)
+        figures = plots.save_all(history, out / label, limits=(robot.q_lower, robot.q_upper))
         s = history.summary()
         print(f"{label:>15}: {controller.name:<16} max joint error {s['max_error_overall']:.3e}, "
               f"RMS tool error {1e3 * s['rms_tool_error_m']:.3g} mm, peak screw forces "
