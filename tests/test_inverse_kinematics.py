@@ -142,10 +142,19 @@ def test_both_branches_reach_the_target_in_pinocchio(robot) -> None:
 def test_ik_of_fk_is_identity_on_wrapped_angles(q: np.ndarray) -> None:
     solutions = kinematics.inverse(kinematics.forward(q))
     assert len(solutions) == 1
-    expected = q.copy()
-    expected[3:] = wrap(q[3:])
-    np.testing.assert_allclose(solutions[0], expected, atol=1e-9)
+    np.testing.assert_allclose(solutions[0][:3], q[:3], atol=1e-9)
+    # angles agree modulo 2π (near ±π the two ends of (−π, π] are the same angle)
+    difference = wrap(solutions[0][3:] - q[3:])
+    np.testing.assert_allclose(difference, 0.0, atol=1e-9)
     assert np.all(solutions[0][3:] > -math.pi) and np.all(solutions[0][3:] <= math.pi)
+
+
+def test_ik_of_fk_near_the_wrap_point() -> None:
+    # hypothesis found φ4 = −3.1415926535897927: the answer −π + 4e-16 is valid in (−π, π]
+    q = np.array([0.0, 0.89453125, 0.0, -3.1415926535897927, 0.0])
+    solution = kinematics.inverse(kinematics.forward(q))[0]
+    assert abs(wrap(solution[3] - q[3])) < 1e-9
+    assert -math.pi < solution[3] <= math.pi
 
 
 def test_accepts_pinocchio_se3(robot) -> None:
