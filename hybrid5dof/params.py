@@ -17,12 +17,15 @@ from numpy.typing import NDArray
 
 from .errors import InvalidParameters
 
-__all__ = ["JOINT_NAMES", "REFERENCE", "Params", "check_inertia", "pseudo_inertia"]
+__all__ = ["JOINT_NAMES", "MAX_LENGTH", "REFERENCE", "Params", "check_inertia", "pseudo_inertia"]
 
 #: Names of the equivalent serial joints, in the order of ``q``.
 JOINT_NAMES = ("phi1", "phi2", "phi3", "phi4", "phi5")
 
 _MM = 1e-3
+
+#: Longest link length accepted [m]: a machine tool, not a crane (catches mm given as m).
+MAX_LENGTH = 20.0
 _KG_MM2 = 1e-6
 
 # Link masses [kg], COM in DH frame i [mm], rotational inertia about the COM [kg·mm²]
@@ -264,8 +267,15 @@ def _validate(p: Params) -> None:
         if not math.isfinite(value):
             raise InvalidParameters(f"{name} must be a finite number, got {value!r}")
     for name in ("L0", "L1", "L3"):
-        if getattr(p, name) <= 0.0:
-            raise InvalidParameters(f"{name} must be a positive length in m, got {getattr(p, name)!r}")
+        value = getattr(p, name)
+        if value <= 0.0:
+            raise InvalidParameters(f"{name} must be a positive length in m, got {value!r}")
+        if value > MAX_LENGTH:
+            # the report works in mm: 1085 for L0 is almost certainly a unit slip
+            raise InvalidParameters(
+                f"{name} = {value!r} m is longer than {MAX_LENGTH:g} m; lengths are in metres "
+                f"(did you give mm? {value!r} mm = {value * 1e-3!r} m)"
+            )
     if p.gravity < 0.0:
         raise InvalidParameters(f"gravity must be ≥ 0 m/s², got {p.gravity!r}")
     lower, upper = p.lower, p.upper

@@ -51,6 +51,7 @@ def test_params_are_frozen_and_hashable():
     [
         ({"L0": -1.0}, "L0 must be a positive length"),
         ({"L1": 0.0}, "L1 must be a positive length"),
+        ({"L0": 1085.0}, r"L0 = 1085.0 m is longer than 20 m; .* \(did you give mm\? 1085.0 mm = 1.085 m\)"),
         ({"L3": float("nan")}, "L3 must be a finite number"),
         ({"gravity": -9.81}, "gravity must be ≥ 0"),
         ({"q_lower": (2.0, -0.9, 0.0, -math.inf, -math.inf)}, r"phi1: q_lower\[0\]=2.0 must be < q_upper\[0\]=1.8"),
