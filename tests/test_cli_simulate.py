@@ -120,3 +120,19 @@ def test_unwritable_html_is_a_one_line_error(tmp_path, capsys):
                  str(blocker / "page.html"), "--no-progress"])
     assert code == 2
     assert "cannot write the outputs" in capsys.readouterr().err
+
+
+def test_closed_loop_plant_with_the_serial_or_the_exact_controller_model(tmp_path, capsys):
+    """On the whole machine, the report's serial model leaves the nut/block inertia as a model
+    error (the saddle asks φ̈2 ≈ 136 rad/s² at the start, Kp = 25 is soft); the exact
+    closed-loop model tracks to round-off."""
+    errors = {}
+    for model in ("serial", "closed-loop"):
+        code = main(["simulate", "--closed-loop", "--controller-model", model, "--duration", "0.3",
+                     "--out", str(tmp_path / model), "--json", "--no-progress"])
+        assert code == 0
+        printed = json.loads(capsys.readouterr().out)
+        assert "both loops closed" in printed["metadata"]["plant"]
+        errors[model] = printed["max_error_overall"]
+    assert errors["closed-loop"] < 1e-6
+    assert errors["serial"] > 1e-3

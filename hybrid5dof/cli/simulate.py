@@ -154,7 +154,13 @@ def run(args: argparse.Namespace, *, progress: bool) -> Any:
     robot = load()
     assert robot.params is not None
     traj = build_trajectory(args.trajectory)
-    controller = build_controller(args.controller, robot, traj, args.kp, args.kd)
+    controller_model: Any = robot
+    if args.controller_model == "closed-loop":
+        from ..closed_loop import load_closed_loop
+
+        # the exact machine model (nuts, blocks, sliders) in the serial coordinates
+        controller_model = load_closed_loop(robot.params).serial_model()
+    controller = build_controller(args.controller, controller_model, traj, args.kp, args.kd)
     dt = integration_step(args.dt, controller)
     plant_params = mass_perturbed(robot.params, args.mass_error) if args.mass_error else robot.params
     with_rotors = hasattr(controller, "plant_params")
@@ -172,10 +178,15 @@ def run(args: argparse.Namespace, *, progress: bool) -> Any:
             raise
         raise InfeasibleTrajectory(f"{str(exc).rstrip()}\n(pass --allow-limit-violations to run it anyway)") from exc
     parts = [f"link masses and inertias ×{1.0 + args.mass_error:g} (controller nominal)"] if args.mass_error else []
+    if args.closed_loop:
+        parts.append("whole machine with both loops closed (nuts and blocks included)")
     if with_rotors:
         parts.append("motor rotors reflected to the joints (inertia G²J, damping G²b)")
     if parts:
         history.metadata["plant"] = "; ".join(parts)
+    history.metadata["controller_model"] = (
+        "closed-loop machine (exact)" if args.controller_model == "closed-loop" else "equivalent serial chain"
+    )
     return history
 
 
@@ -220,6 +231,9 @@ def add_simulation_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--control-period", type=float, default=None,
                         help="sampled control with zero-order hold every TS s (a multiple of --dt)")
     parser.add_argument("--closed-loop", action="store_true", help="simulate the whole machine with closed loops")
+    parser.add_argument("--controller-model", choices=["serial", "closed-loop"], default="serial",
+                        help="the model inside a model-based controller: the equivalent serial chain (the "
+                             "report's, default) or the exact closed-loop machine")
     parser.add_argument("--kp", type=float, default=None, help="position gain [1/s²] (see docs per controller)")
     parser.add_argument("--kd", type=float, default=None, help="velocity gain [1/s]")
     parser.add_argument("--allow-limit-violations", action="store_true",
