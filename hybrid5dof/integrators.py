@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from .control.base import Law
 from .errors import InvalidInput, SimulationDiverged
 
-__all__ = ["CHECK_EVERY", "ClosedLoopPlant", "Recorder", "SerialPlant", "integrate"]
+__all__ = ["CHECK_EVERY", "INTEGRATORS", "ClosedLoopPlant", "Recorder", "SerialPlant", "divergence_hint", "integrate"]
 
 Array = NDArray[np.float64]
 Disturbance = Callable[[float, Array, Array], Any]
@@ -154,7 +154,13 @@ class Recorder:
         self.tau = np.empty((n_samples, nv))
 
 
-def _diverged(plant: SerialPlant, y: Array, t: float, threshold: float) -> SimulationDiverged | None:
+def divergence_hint(method: str) -> str:
+    """What to try after a divergence under ``method``: a smaller step or lower gains, RK4 if not already."""
+    other = "" if method == "rk4" else ", or use integrator='rk4' (larger stability region)"
+    return f"reduce dt or lower the gains{other}; a loop that diverges at every dt is unstable itself"
+
+
+def _diverged(plant: SerialPlant, y: Array, t: float, threshold: float, method: str) -> SimulationDiverged | None:
     """The error to raise if the mechanical state is non-finite or beyond the threshold, else None."""
     mech = y[: plant.size]
     bad = np.flatnonzero(~np.isfinite(mech) | (np.abs(mech) > threshold))
@@ -162,19 +168,19 @@ def _diverged(plant: SerialPlant, y: Array, t: float, threshold: float) -> Simul
         return None
     i = int(bad[0])
     return SimulationDiverged(
-        f"simulation diverged at t = {t:.6g} s: {plant.names[i]} = {mech[i]!r} (non-finite or |value| > "
-        f"divergence_threshold = {threshold:g}); reduce dt, lower the gains or use integrator='rk4'"
+        f"simulation diverged at t = {t:.6g} s: {plant.names[i]} = {float(mech[i]):.6g} (non-finite or |value| > "
+        f"divergence_threshold = {threshold:g}) with integrator={method!r}; {divergence_hint(method)}"
     )
 
 
 def _first_divergence(plant: SerialPlant, states: Array, first: int, last: int, dt: float,
-                      threshold: float) -> SimulationDiverged | None:
+                      threshold: float, method: str) -> SimulationDiverged | None:
     """The error for the first recorded state row in ``first..last`` that diverged, else None."""
     rows = states[first : last + 1]
     if rows.size == 0 or np.max(np.abs(rows)) <= threshold:  # NaN fails the comparison
         return None
     for row in range(first, last + 1):
-        error = _diverged(plant, states[row], row * dt, threshold)
+        error = _diverged(plant, states[row], row * dt, threshold, method)
         if error is not None:
             return error
     return None  # pragma: no cover - the block test and the row tests agree
@@ -225,6 +231,7 @@ def integrate(
 def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_steps: int, rk4: bool,
                       threshold: float, record: Recorder, on_progress: Callable[[int], None] | None) -> Array:
     """The lean loop: serial plant, continuous control; views and buffers made once."""
+    method = "rk4" if rk4 else "semi-implicit-euler"
     n, ms = plant.n, plant.size
     y = np.array(y0, dtype=float)
     work = np.empty_like(y)
@@ -245,6 +252,7 @@ def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_step
     every = 1 if plant.disturbance is not None else CHECK_EVERY
     half, sixth = 0.5 * dt, dt / 6.0
     checked = 0  # state rows 1..checked are known not to have diverged
+    reported: SimulationDiverged | None = None  # the divergence this loop found (others are translated)
     k, t = 0, 0.0
     # Diverged states run through numpy for < CHECK_EVERY steps before the check: no warnings then.
     quiet = np.errstate(over="ignore", invalid="ignore") if every > 1 else nullcontext()
@@ -259,8 +267,9 @@ def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_step
                 taus[k] = tau
                 accels[k] = acc
                 if k - checked >= every or k == n_steps:
-                    error = _first_divergence(plant, states, checked + 1, k, dt, threshold)
+                    error = _first_divergence(plant, states, checked + 1, k, dt, threshold, method)
                     if error is not None:
+                        reported = error
                         raise error
                     checked = k
                 if k == n_steps:
@@ -309,11 +318,12 @@ def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_step
                     y += k1
                 if on_progress is not None and (k + 1) % 250 == 0:
                     on_progress(k + 1)
-    except SimulationDiverged:
-        raise
     except Exception as exc:  # e.g. a law's own check on a diverged state: report the divergence
+        if exc is reported:
+            raise
         # rows before k are recorded; y is the state at t = k·dt while step k is being taken
-        error = _first_divergence(plant, states, checked + 1, k - 1, dt, threshold) or _diverged(plant, y, t, threshold)
+        error = (_first_divergence(plant, states, checked + 1, k - 1, dt, threshold, method)
+                 or _diverged(plant, y, t, threshold, method))
         if error is not None:
             raise error from exc
         raise
@@ -324,6 +334,7 @@ def _integrate_general(plant: SerialPlant, law: Law, y0: Array, dt: float, n_ste
                        hold_every: int, threshold: float, record: Recorder,
                        on_progress: Callable[[int], None] | None) -> Array:
     """Any plant, continuous or sampled control; divergence checked after every step."""
+    method = "rk4" if rk4 else "semi-implicit-euler"
     stride = 2 if rk4 else 1
     ms = plant.size
     y = np.array(y0, dtype=float)
@@ -390,7 +401,7 @@ def _integrate_general(plant: SerialPlant, law: Law, y0: Array, dt: float, n_ste
         mech = y[:ms]
         size2 = float(mech @ mech)
         if not size2 < limit2:
-            error = _diverged(plant, y, t + dt, threshold)
+            error = _diverged(plant, y, t + dt, threshold, method)
             if error is not None:  # else a false alarm: the norm exceeds the bound, no component does
                 raise error
         if on_progress is not None and (k + 1) % 250 == 0:

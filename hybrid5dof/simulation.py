@@ -24,9 +24,62 @@ from .history import History, joint_units
 from .integrators import INTEGRATORS, ClosedLoopPlant, Recorder, SerialPlant, integrate
 from .params import Params
 
-__all__ = ["INTEGRATORS", "mass_perturbed", "simulate"]
+__all__ = ["INTEGRATORS", "STABILITY_BOUNDS", "mass_perturbed", "max_stable_step", "simulate"]
 
 Array = NDArray[np.float64]
+
+#: Stability interval ``[-bound, 0]`` of each method on ``ẏ = λ y``, real ``λ < 0``: a mode at
+#: ``λ`` stays bounded only if ``dt·|λ| ≤ bound``. RK4: the real root of ``z³ + 4z² + 12z + 24``
+#: (where |1 + z + z²/2 + z³/6 + z⁴/24| = 1); semi-implicit Euler advances the controller states
+#: by forward Euler (|1 + z| ≤ 1), and so does a sampled controller once per control period.
+STABILITY_BOUNDS = {"rk4": 2.785293563405282, "semi-implicit-euler": 2.0}
+_FORWARD_EULER_BOUND = 2.0
+
+
+def max_stable_step(controller: Any, integrator: str = "rk4", control_period: float | None = None) -> float:
+    """Largest step [s] that keeps the controller's fastest mode stable (``inf`` if it is not stiff).
+
+    ``bound / controller.fastest_rate`` with the integrator's :data:`STABILITY_BOUNDS` entry; for a
+    sampled controller (``control_period`` given) the limit applies to the control period, the
+    controller state advancing by forward Euler once per period. :func:`simulate` refuses a larger
+    ``dt`` (or period). E.g. the independent-joint PID (pole −11197 rad/s): 2.487e-4 s (RK4),
+    1.786e-4 s (semi-implicit Euler, or sampled).
+
+    Args:
+        controller: any controller; only ``fastest_rate`` [rad/s] (``None``/absent = not stiff) is read.
+        integrator: one of :data:`INTEGRATORS`.
+        control_period: ``None`` for continuous control, else the sampling period [s].
+    """
+    if integrator not in STABILITY_BOUNDS:
+        raise InvalidInput(f"integrator must be one of {list(INTEGRATORS)}, got {integrator!r}")
+    rate = getattr(controller, "fastest_rate", None)
+    if rate is None:
+        return math.inf
+    rate = as_finite_float(rate, "controller.fastest_rate")
+    if rate <= 0.0:
+        raise InvalidInput(f"controller.fastest_rate must be > 0 rad/s (or None), got {rate!r}")
+    bound = _FORWARD_EULER_BOUND if control_period is not None else STABILITY_BOUNDS[integrator]
+    return bound / rate
+
+
+def _round_down(value: float, digits: int = 3) -> float:
+    """``value`` > 0 rounded down to ``digits`` significant digits (a printed limit that still holds)."""
+    scale = 10.0 ** (math.floor(math.log10(value)) - digits + 1)
+    return math.floor(value / scale) * scale
+
+
+def _check_step(controller: Any, integrator: str, dt: float, period: float | None) -> None:
+    """Raise :class:`InvalidInput` when ``dt`` (or the control period) exceeds :func:`max_stable_step`."""
+    limit = max_stable_step(controller, integrator, period)
+    step, what = (dt, "dt") if period is None else (period, "control_period")
+    if step <= limit:
+        return
+    name = getattr(controller, "name", type(controller).__name__)
+    scheme = f"integrator={integrator!r}" if period is None else "a sampled controller (forward Euler per period)"
+    raise InvalidInput(
+        f"{what} = {step:g} s is too large for the {name}: its fastest pole ≈ −{controller.fastest_rate:.0f} rad/s "
+        f"diverges with {scheme} beyond {what} = {limit:.4g} s; use {what} ≤ {_round_down(limit):.3g} s"
+    )
 
 
 def mass_perturbed(params: Params, error: float) -> Params:
@@ -160,11 +213,15 @@ def simulate(
             ones also ``task(t)`` for the tool reference.
         controller: ``output(t, q, v, reference, x) -> (tau, x_dot)``, ``n_states``,
             ``initial_state``, ``reset``, ``describe``.
-        dt: integration step [s], > 0.
+        dt: integration step [s], > 0, at most :func:`max_stable_step` for a stiff controller
+            (e.g. 2.48e-4 s with RK4 for the joint PID; 1e-4 s is a good choice there).
         duration: simulated time [s], a multiple of ``dt``; the trajectory's duration by default.
         integrator: ``"rk4"`` (4th order) or ``"semi-implicit-euler"`` (1st order, symplectic).
         plant: the simulated robot (e.g. with perturbed parameters, see :func:`mass_perturbed`);
-            ``robot`` when ``None``. It must have the same joints.
+            when ``None``, ``controller.plant_for(robot)``: ``robot`` itself, or with the
+            actuator dynamics the controller models (the joint PID's motor rotors, reflected
+            inertia ``G²J`` and damping ``G²b``). It must have the same joints and pass
+            ``controller.check_plant`` (the joint PID refuses a plant without its rotors).
         closed_loop: integrate the whole machine with both parallel loops closed; τ1, τ2 are
             sent to the screws as F1, F2 by virtual work.
         control_period: ``None`` for continuous control; ``Ts`` (a multiple of dt) [s] for a
@@ -179,7 +236,8 @@ def simulate(
         The :class:`History` of the run, sampled every ``dt``.
 
     Raises:
-        InvalidInput: a bad argument (the message names it and the valid choices).
+        InvalidInput: a bad argument (the message names it and the valid choices), a step beyond
+            the controller's stability bound, or a plant the controller refuses.
         InfeasibleTrajectory: the reference leaves the joint limits (unless allowed).
         SimulationDiverged: the state became non-finite or exceeded ``divergence_threshold``.
     """
@@ -193,15 +251,21 @@ def simulate(
                            f"nv={robot.nv}")
     if getattr(trajectory, "nq", robot.nq) != robot.nq:
         raise InvalidInput(f"trajectory has nq = {trajectory.nq}, the robot {robot.nq}")
-    plant = robot if plant is None else plant
+    plant_for, check_plant = getattr(controller, "plant_for", None), getattr(controller, "check_plant", None)
+    built = plant is None and plant_for is not None
+    if plant is None:
+        plant = robot if plant_for is None else plant_for(robot)
     if plant.nv != robot.nv or plant.joint_names != robot.joint_names:
         raise InvalidInput(f"plant joints {plant.joint_names} differ from the robot's {robot.joint_names}")
+    if check_plant is not None:
+        check_plant(plant)
     threshold = as_finite_float(divergence_threshold, "divergence_threshold")
     if threshold <= 0.0:
         raise InvalidInput(f"divergence_threshold must be > 0, got {threshold!r}")
     duration = trajectory.duration if duration is None else as_finite_float(duration, "duration")
     period = None if control_period is None else as_finite_float(control_period, "control_period")
     n_steps, hold = _steps(duration, dt, period)
+    _check_step(controller, integrator, dt, period)
     if disturbance is not None and not callable(disturbance):
         raise InvalidInput(f"disturbance must be callable(t, q, v) -> tau_ext, got {disturbance!r}")
 
@@ -252,6 +316,7 @@ def simulate(
         "integrator": integrator, "dt": dt, "control_period": period, "closed_loop": bool(closed_loop),
         "wall_time_s": wall, "real_time_factor": (n_steps * dt) / wall if wall > 0 else math.inf,
         "limit_violations_allowed": bool(allow_limit_violations), "disturbance": disturbance is not None,
+        **({"plant": f"{plant.name} (built by the controller)"} if built and plant is not robot else {}),
     })
 
 

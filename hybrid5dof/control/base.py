@@ -172,6 +172,27 @@ class Controller:
         """The controller's name and gains as plain Python values (for logs and reports)."""
         return {"name": self.name}
 
+    # -- what the controller needs from the simulation (hybrid5dof.simulate reads these) ----
+    @property
+    def fastest_rate(self) -> float | None:
+        """|fastest pole| [rad/s] of the controller's own dynamics, or ``None`` if not stiff.
+
+        ``simulate`` refuses a step beyond the integrator's stability bound for it
+        (:func:`hybrid5dof.simulation.max_stable_step`).
+        """
+        return None
+
+    def plant_for(self, robot: Any) -> Any:
+        """The plant ``simulate`` drives when given none: ``robot`` unless the actuators add to it.
+
+        Controllers that model actuators (e.g. the motor rotors of
+        :class:`~hybrid5dof.control.IndependentJointPID`) return ``robot`` with them added.
+        """
+        return robot
+
+    def check_plant(self, plant: Any) -> None:
+        """Raise :class:`InvalidInput` if ``plant`` cannot be driven by this controller (default: any can)."""
+
     def check_state(self, x: Any) -> Array:
         """Return ``x`` as a finite (n_states,) array or raise :class:`InvalidInput`."""
         return fast_vector(x, (self.n_states,), "x (controller state)")

@@ -14,13 +14,20 @@ block (nv,) (``r_f`` only with the prefilter).
 
 **Rotor inertia and damping are part of the plant**, not of this controller: the rotor turns
 rigidly with the joint, so it adds ``G² J`` of armature and ``G² b`` of viscous friction to each
-joint. :meth:`IndependentJointPID.plant_params` returns a parameter set with them added
-(``rotor_inertia`` becomes Pinocchio's armature; the simulator must apply ``viscous_friction``).
+joint. :meth:`IndependentJointPID.plant_for` builds that plant from any robot (``hybrid5dof.simulate``
+calls it when no ``plant`` is given, and refuses an explicit plant without the rotors, see
+:meth:`IndependentJointPID.check_plant`); :meth:`IndependentJointPID.plant_params` returns the
+hybrid robot's parameter set with them added (``rotor_inertia`` is Pinocchio's armature).
 With the default gears (1000 rad/m, 100 rad/rad) the reflected rotor inertia dominates the
 robot's own joint inertia (1e4 kg vs 121.5 kg on φ1), so every joint behaves close to the
 report's single-motor design and the robot's coupling acts as a load torque the integral
-action rejects. The derivative filter makes the system stiff (a pole near −N = −11197 rad/s):
-integrate with a stiff method or an explicit step below ≈ 2.5e-4 s (see :attr:`fastest_rate`).
+action rejects. Without the rotors the motor sees only ``M_jj/G²`` (≈ 1e-4 kg·m², 100× less than
+J) and no damping: the linearised loop then has poles in the right half-plane (+0.06 to
++73 rad/s at ≈ ±900-1560j rad/s on the reference robot) and diverges at any step size.
+
+The derivative filter makes the system stiff (a pole at −11197 rad/s, :attr:`fastest_rate`): RK4
+is stable for ``dt ≤ 2.785/11197 ≈ 2.49e-4 s``, the (forward-Euler) controller states of
+semi-implicit Euler for ``dt ≤ 2/11197 ≈ 1.79e-4 s``; ``simulate`` refuses larger steps.
 """
 
 from __future__ import annotations
@@ -28,9 +35,11 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
+from ..errors import InvalidInput
 from .base import Array, Controller, as_gain, check_reference, plain_gain
-from .dc_motor import REPORT_MOTOR, REPORT_PID, DCMotor, PIDGains
+from .dc_motor import REPORT_MOTOR, REPORT_PID, DCMotor, PIDGains, closed_loop_poles
 
 __all__ = ["PRISMATIC_GEAR", "REVOLUTE_GEAR", "IndependentJointPID"]
 
@@ -100,8 +109,13 @@ class IndependentJointPID(Controller):
 
     @property
     def fastest_rate(self) -> float:
-        """Magnitude of the fastest controller pole ≈ N [rad/s] (for choosing an integration step)."""
-        return float(max(self.pid.N, self.motor.Ra / self.motor.La))
+        """|fastest pole| of the motor loop [rad/s] (11197 for SPEC §6), which bounds explicit steps.
+
+        The pole of the bare motor's loop (:func:`~hybrid5dof.control.dc_motor.closed_loop_poles`);
+        the joint's own inertia ``M_jj/G²`` added to the rotor only slows it (by < 1e-5 relative on
+        the reference robot), so it is an upper bound for every joint.
+        """
+        return float(np.max(np.abs(closed_loop_poles(self.motor, self.pid))))
 
     def plant_params(self, params: Any) -> Any:
         """``params`` (a :class:`hybrid5dof.Params`) with the reflected rotor inertia and damping added."""
@@ -109,6 +123,61 @@ class IndependentJointPID(Controller):
             rotor_inertia=tuple(float(a) for a in np.asarray(params.rotor_inertia) + self.armature),
             viscous_friction=tuple(float(b) for b in np.asarray(params.viscous_friction) + self.viscous_friction),
         )
+
+    def _has_rotors(self, robot: Any) -> tuple[Array, Array, NDArray[np.bool_]]:
+        """The robot's armature and viscous friction (nv,), and a mask of joints missing the rotor."""
+        armature = np.asarray(robot.model.armature, dtype=float)
+        friction = getattr(robot, "friction", None)
+        viscous = np.zeros(self.nv) if friction is None else np.asarray(friction.viscous, dtype=float)
+        tolerance = 1e-9  # relative: the plant's own armature/friction are added to the rotor's
+        missing = (armature < self.armature * (1.0 - tolerance)) | (viscous < self.viscous_friction * (1.0 - tolerance))
+        return armature, viscous, missing
+
+    def plant_for(self, robot: Any) -> Any:
+        """The plant this controller drives: ``robot`` with the motor rotors on its joints.
+
+        A copy of ``robot``'s model with ``G² J`` added to its armature and a friction with
+        ``G² b`` added to its viscous coefficients (its Coulomb friction kept); for the hybrid
+        robot its ``params`` get the same additions (:meth:`plant_params`). ``robot`` itself is
+        returned when it already carries at least the rotors on every joint (e.g. a plant built
+        by this method), so calling it twice does not add them twice.
+
+        Args:
+            robot: a :class:`hybrid5dof.Robot` with ``nv`` joints.
+        """
+        from ..dynamics import JointFriction
+        from ..robot import Robot
+
+        if robot.nv != self.nv:
+            raise InvalidInput(f"robot has {robot.nv} joints, the {self.name} drives {self.nv}")
+        armature, viscous, missing = self._has_rotors(robot)
+        if not np.any(missing):
+            return robot
+        model = robot.model.copy()
+        model.armature = armature + self.armature
+        params = None if robot.params is None else self.plant_params(robot.params)
+        plant = Robot(model, robot.tool_frame, visual_model=robot.visual_model, collision_model=robot.collision_model,
+                      params=params, name=f"{robot.name} + motor rotors")
+        friction = robot.friction
+        plant.friction = JointFriction(viscous + self.viscous_friction, friction.coulomb, friction.velocity_scale)
+        return plant
+
+    def check_plant(self, plant: Any) -> None:
+        """Refuse a plant without the motor rotors (it makes this loop unstable at any step).
+
+        Raises:
+            InvalidInput: a joint's armature is below ``G² J`` or its viscous friction below ``G² b``.
+        """
+        armature, viscous, missing = self._has_rotors(plant)
+        if np.any(missing):
+            j = int(np.flatnonzero(missing)[0])
+            name = plant.joint_names[j]
+            raise InvalidInput(
+                f"the plant lacks the {self.name}'s motor rotors: joint {name} has armature {armature[j]:g} and "
+                f"viscous friction {viscous[j]:g}, the rotor reflects G²J = {self.armature[j]:g} and "
+                f"G²b = {self.viscous_friction[j]:g} (SI, joint units); without them the motor loop is unstable. "
+                "Pass plant=None (simulate adds them) or plant=controller.plant_for(plant)"
+            )
 
     # -- the controller -------------------------------------------------------------------
     def _split(self, x: Array) -> tuple[Array, Array, Array, Array | None]:
