@@ -22,8 +22,8 @@ With the default gears (1000 rad/m, 100 rad/rad) the reflected rotor inertia dom
 robot's own joint inertia (1e4 kg vs 121.5 kg on φ1), so every joint behaves close to the
 report's single-motor design and the robot's coupling acts as a load torque the integral
 action rejects. Without the rotors the motor sees only ``M_jj/G²`` (≈ 1e-4 kg·m², 100× less than
-J) and no damping: the linearised loop then has poles in the right half-plane (+0.06 to
-+73 rad/s at ≈ ±900-1560j rad/s on the reference robot) and diverges at any step size.
+J) and no damping: the linearised loop of φ1, φ3, φ4, φ5 then has poles in the right half-plane
+(+0.06 to +73 rad/s at ≈ ±900-1560j rad/s on the reference robot) and diverges at any step size.
 
 The derivative filter makes the system stiff (a pole at −11197 rad/s, :attr:`fastest_rate`): RK4
 is stable for ``dt ≤ 2.785/11197 ≈ 2.49e-4 s``, the (forward-Euler) controller states of
