@@ -259,6 +259,14 @@ def simulate(
         raise InvalidInput(f"plant joints {plant.joint_names} differ from the robot's {robot.joint_names}")
     if check_plant is not None:
         check_plant(plant)
+    if closed_loop and plant_for is not None and plant_for(robot) is not robot:
+        # the whole machine has screw nuts where the serial chain has φ1/φ2 motors: rotors
+        # reflected to φ1, φ2 have no counterpart there, so the plant would be another machine
+        raise InvalidInput(
+            f"the {getattr(controller, 'name', type(controller).__name__)} adds motor rotors to the joints of the "
+            "serial chain; closed_loop=True drives the screws instead, where those rotors have no place. "
+            "Run it with closed_loop=False"
+        )
     threshold = as_finite_float(divergence_threshold, "divergence_threshold")
     if threshold <= 0.0:
         raise InvalidInput(f"divergence_threshold must be > 0, got {threshold!r}")

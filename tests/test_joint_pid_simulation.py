@@ -205,3 +205,14 @@ def test_a_plant_without_the_rotors_is_refused(robot):
     disc_model.addFrame(pin.Frame("tool", 1, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
     with pytest.raises(InvalidInput, match=r"robot has 1 joints, the independent-joint PID drives 5"):
         pid.plant_for(hybrid5dof.Robot(disc_model, "tool"))
+
+
+def test_joint_pid_is_refused_on_the_closed_loop_plant():
+    import hybrid5dof
+    from hybrid5dof import InvalidInput, trajectory
+    from hybrid5dof.control import IndependentJointPID
+
+    robot = hybrid5dof.load()
+    with pytest.raises(InvalidInput, match="adds motor rotors .* closed_loop=True drives the screws"):
+        hybrid5dof.simulate(robot, trajectory.saddle(), IndependentJointPID(robot), dt=1e-4, duration=0.01,
+                            closed_loop=True)

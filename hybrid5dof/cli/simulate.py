@@ -120,23 +120,27 @@ DEFAULT_DT = 1e-3
 JOINT_PID_DT = 1e-4
 
 
-def integration_step(dt: float | None, controller: Any) -> float:
+def integration_step(dt: float | None, controller: Any, *, integrator: str = "rk4",
+                     control_period: float | None = None) -> float:
     """The step [s] to use: ``dt``, or the default for ``controller`` when ``None``.
 
-    A controller with a ``fastest_rate`` [rad/s] (the joint PID) gets :data:`JOINT_PID_DT`
-    by default, and a step beyond explicit Euler's stability bound 2/rate is refused: it
-    would diverge within a few steps.
+    A stiff controller (the joint PID, fastest pole ≈ −11197 rad/s) gets :data:`JOINT_PID_DT`
+    by default, and a step beyond the integrator's stability bound
+    (:func:`hybrid5dof.simulation.max_stable_step`) is refused: it would diverge within a few steps.
 
     Raises:
         InvalidInput: ``dt`` is too large for the controller's fastest pole.
     """
-    rate = getattr(controller, "fastest_rate", None)
+    from ..simulation import max_stable_step
+
+    limit = max_stable_step(controller, integrator, control_period)
     if dt is None:
-        return DEFAULT_DT if rate is None else JOINT_PID_DT
-    if rate is not None and dt * rate > 2.0:
+        return DEFAULT_DT if limit >= DEFAULT_DT else JOINT_PID_DT
+    if dt > limit:
         raise InvalidInput(
-            f"--dt {dt:g} s is too large for the {controller.name} (fastest pole ≈ −{rate:.0f} rad/s): "
-            f"use --dt ≤ {2.0 / rate:.3g} s (default {JOINT_PID_DT:g} s)"
+            f"--dt {dt:g} s is too large for the {controller.name} (fastest pole ≈ "
+            f"−{controller.fastest_rate:.0f} rad/s): use --dt ≤ {limit:.3g} s with --integrator {integrator} "
+            f"(default {JOINT_PID_DT:g} s)"
         )
     return dt
 
@@ -161,7 +165,7 @@ def run(args: argparse.Namespace, *, progress: bool) -> Any:
         # the exact machine model (nuts, blocks, sliders) in the serial coordinates
         controller_model = load_closed_loop(robot.params).serial_model()
     controller = build_controller(args.controller, controller_model, traj, args.kp, args.kd)
-    dt = integration_step(args.dt, controller)
+    dt = integration_step(args.dt, controller, integrator=args.integrator, control_period=args.control_period)
     plant_params = mass_perturbed(robot.params, args.mass_error) if args.mass_error else robot.params
     with_rotors = hasattr(controller, "plant_params")
     if with_rotors:
