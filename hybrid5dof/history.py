@@ -176,6 +176,8 @@ class History:
             lines.append(f"plant {meta['plant']}")
         if "controller_model" in meta:
             lines.append(f"controller model {meta['controller_model']}")
+        for violation in meta.get("limit_violations", []):
+            lines.append(f"limit knowingly ignored: {violation}")
         lines.append(f"joint errors{f' after {after:.3g} s' if after else ''} (RMS / max):")
         rows = zip(s["joints"], s["units"], s["rms_error"], s["max_error"], s["peak_tau"], strict=True)
         for name, unit, rms, peak, tau in rows:

@@ -283,8 +283,14 @@ def simulate(
     sample_type, q_rows, qd_rows, qdd_rows = _reference_arrays(trajectory, ref_times, robot.nv)
     t = ref_times[::stride].copy()
     q_ref, qd_ref, qdd_ref = (rows[::stride].copy() for rows in (q_rows, qd_rows, qdd_rows))
+    ignored: list[str] = []
     if not allow_limit_violations:
         _check_feasible(robot, trajectory, dt, q_ref, t)
+    elif getattr(robot, "params", None) is not None:
+        from .feasibility import check
+
+        # knowingly ignored: keep which limits the run breaks, and when, in the History
+        ignored = [violation.message() for violation in check(robot, trajectory, dt=dt).violations]
 
     q_start = q_ref[0].copy() if q0 is None else robot.check_q(q0, "q0")
     v_start = qd_ref[0].copy() if v0 is None else robot.check_v(v0, "v0")
@@ -323,7 +329,8 @@ def simulate(
     return _history(robot, plant, trajectory, controller, record, t, q_ref, qd_ref, qdd_ref, {
         "integrator": integrator, "dt": dt, "control_period": period, "closed_loop": bool(closed_loop),
         "wall_time_s": wall, "real_time_factor": (n_steps * dt) / wall if wall > 0 else math.inf,
-        "limit_violations_allowed": bool(allow_limit_violations), "disturbance": disturbance is not None,
+        "limit_violations_allowed": bool(allow_limit_violations), "limit_violations": ignored,
+        "disturbance": disturbance is not None,
         **({"plant": f"{plant.name} (built by the controller)"} if built and plant is not robot else {}),
     })
 

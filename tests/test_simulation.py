@@ -178,6 +178,10 @@ def test_allow_limit_violations_runs_the_lissajous(robot):
                        allow_limit_violations=True)
     assert np.max(np.abs(history.q_ref[:, 1])) > robot.q_upper[1]
     assert np.max(np.abs(history.error)) < 1e-6
+    # the ignored limit is on record: φ2 = −asin(0.4/0.45) = −62.7°, first at asin(0.8985…)/5 ≈ 0.223 s
+    ignored = history.metadata["limit_violations"]
+    assert any("joint 2 (phi2)" in line and "62.7" in line for line in ignored)
+    assert "limit knowingly ignored: joint 2 (phi2)" in history.summary_text()
 
 
 def test_divergence_raises_naming_time_and_joint(robot):
