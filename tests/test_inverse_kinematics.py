@@ -149,9 +149,10 @@ def test_ik_of_fk_is_identity_on_wrapped_angles(q: np.ndarray) -> None:
     assert np.all(solutions[0][3:] > -math.pi) and np.all(solutions[0][3:] <= math.pi)
 
 
-def test_ik_of_fk_near_the_wrap_point() -> None:
-    # hypothesis found φ4 = −3.1415926535897927: the answer −π + 4e-16 is valid in (−π, π]
-    q = np.array([0.0, 0.89453125, 0.0, -3.1415926535897927, 0.0])
+@pytest.mark.parametrize(("phi2", "phi4"), [(0.89453125, -3.1415926535897927), (-0.5, -math.pi)])
+def test_ik_of_fk_near_the_wrap_point(phi2: float, phi4: float) -> None:
+    # found by hypothesis: near φ4 = −π the wrapped answer must still lie in (−π, π]
+    q = np.array([0.0, phi2, 0.0, phi4, 0.0])
     solution = kinematics.inverse(kinematics.forward(q))[0]
     assert abs(wrap(solution[3] - q[3])) < 1e-9
     assert -math.pi < solution[3] <= math.pi

@@ -80,7 +80,9 @@ def check_rigid_transform(T: Any, tol: float = 1e-9, name: str = "T") -> Array:
 
 def _wrap(angle: float) -> float:
     """Wrap to (−π, π]."""
-    return math.pi - (math.pi - angle) % _TWO_PI
+    wrapped = math.pi - (math.pi - angle) % _TWO_PI
+    # just above −π the remainder rounds to 2π − ulp and the result to −π itself
+    return math.pi if wrapped <= -math.pi else wrapped
 
 
 def _place(angle: float, reference: float, lower: float, upper: float) -> float:
