@@ -143,15 +143,21 @@ class Controller:
 
         Returns:
             ``(tau, x_dot)``: efforts, shape (nv,) [N or N·m], and dx/dt, shape (n_states,).
+
+        Raises:
+            InvalidInput: a measurement, the state or the reference has the wrong shape or is not finite.
         """
-        raise NotImplementedError
+        q, v = self.check_measurement(q, v)
+        x = self.check_state(x)
+        qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
+        return self._output_unchecked(t, q, v, qd, qd_dot, qd_ddot, x)
 
     def _output_unchecked(
         self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
     ) -> tuple[Array, Array]:
         """:meth:`output` without input checks: float64 arrays of the right shapes, all finite.
 
-        Subclasses implement it and make :meth:`output` = checks + this, so both give the same bits.
+        Subclasses implement it; :meth:`output` is the checks + this, so both give the same bits.
         """
         raise NotImplementedError
 

@@ -56,15 +56,10 @@ class ComputedTorque(Controller):
         # the grouping of _simulation_law, so that both give the same bits
         return (qd_ddot + self.kd * qd_dot + self.kp * qd) - (self.kp * q + self.kd * v)
 
-    def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
-        """Efforts ``τ = M a + C q̇ + g + τ_f(q̇)`` (one RNEA pass; ``τ_f`` is the model's friction)."""
-        q, v = self.check_measurement(q, v)
-        qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
-        return self._output_unchecked(t, q, v, qd, qd_dot, qd_ddot, x)
-
     def _output_unchecked(
         self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
     ) -> tuple[Array, Array]:
+        """Efforts ``τ = M a + C q̇ + g + τ_f(q̇)`` (one RNEA pass; ``τ_f``: model friction)."""
         a = self._acceleration(q, v, q_ref, qd_ref, qdd_ref)
         return self.robot.inverse_dynamics(q, v, a), np.zeros(0)
 

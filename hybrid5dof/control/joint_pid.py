@@ -215,16 +215,10 @@ class IndependentJointPID(Controller):
         r_dot = np.zeros(0) if r_f is None else p.prefilter_pole * (target - r_f)
         return voltage, error, p.N * (error - x_d), r_dot
 
-    def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
-        """Joint efforts ``G Km i`` [N or N·m] and the state derivative, shapes (nv,), (n_states,)."""
-        q, v = self.check_measurement(q, v)
-        x = self.check_state(x)
-        qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
-        return self._output_unchecked(t, q, v, qd, qd_dot, qd_ddot, x)
-
     def _output_unchecked(
         self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
     ) -> tuple[Array, Array]:
+        """Joint efforts ``G Km i`` [N or N·m] and dx/dt, shapes (nv,), (n_states,)."""
         voltage, error, xd_dot, r_dot = self._voltage_terms(q, q_ref, x)
         current = self._split(x)[2]
         m = self.motor

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .base import Array, Controller, as_gain, check_reference, plain_gain
+from .base import Array, Controller, as_gain, plain_gain
 
 __all__ = ["PDGravity"]
 
@@ -40,15 +40,10 @@ class PDGravity(Controller):
         self.kd = as_gain(kd, self.nv, "kd")
         self.name = "PD + gravity"
 
-    def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
-        """Efforts ``Kp e + Kd ė + g(q)``, shape (nv,)."""
-        q, v = self.check_measurement(q, v)
-        qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
-        return self._output_unchecked(t, q, v, qd, qd_dot, qd_ddot, x)
-
     def _output_unchecked(
         self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
     ) -> tuple[Array, Array]:
+        """Efforts ``Kp e + Kd ė + g(q)``, shape (nv,)."""
         tau = self.kp * (q_ref - q) + self.kd * (qd_ref - v) + self.robot.gravity(q)
         return tau, np.zeros(0)
 

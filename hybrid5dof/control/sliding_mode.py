@@ -73,15 +73,10 @@ class SlidingMode(Controller):
         qd, qd_dot, _ = check_reference(reference, self.nv)
         return (v - qd_dot) + self.lam * (q - qd)
 
-    def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
-        """Efforts of the Slotine–Li law with the boundary-layer switching term, shape (nv,)."""
-        q, v = self.check_measurement(q, v)
-        qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
-        return self._output_unchecked(t, q, v, qd, qd_dot, qd_ddot, x)
-
     def _output_unchecked(
         self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
     ) -> tuple[Array, Array]:
+        """Efforts of the Slotine–Li law with the boundary-layer switching term, shape (nv,)."""
         qd, qd_dot, qd_ddot = q_ref, qd_ref, qdd_ref
         e, e_dot = q - qd, v - qd_dot
         s = e_dot + self.lam * e
