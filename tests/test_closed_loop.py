@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 from conftest import any_v, in_limit_q
+from helpers import clip_phi2, rk4_step, screw_jacobian
 from hypothesis import given, settings
 
 import hybrid5dof
@@ -35,18 +36,6 @@ def loop_massless():
     return load_closed_loop(MASSLESS)
 
 
-def _screw_jacobian(phi2: float, L3: float) -> np.ndarray:
-    """∂X/∂φ of SPEC §4, written out here: X_i = φ1 ∓ (L3/2) tan φ2."""
-    k = L3 / (2 * math.cos(phi2) ** 2)
-    return np.array([[1.0, -k], [1.0, k]])
-
-
-def _clip(q: np.ndarray) -> np.ndarray:
-    q = q.copy()
-    q[1] = float(np.clip(q[1], -0.9, 0.9))
-    return q
-
-
 @pytest.mark.parametrize("gravity", [9.81, 3.0])
 def test_massless_nuts_give_the_virtual_work_map_of_the_serial_model(gravity):
     params = MASSLESS.replace(gravity=gravity, rotor_inertia=(0.0, 0.0, 0.3, 0.2, 0.1))
@@ -57,7 +46,7 @@ def test_massless_nuts_give_the_virtual_work_map_of_the_serial_model(gravity):
     def check(q, v, a):
         efforts = loop.inverse_dynamics(q, v, a)
         tau = serial.inverse_dynamics(q, v, a)
-        forces = np.linalg.solve(_screw_jacobian(q[1], params.L3).T, tau[:2])
+        forces = np.linalg.solve(screw_jacobian(q[1], params.L3).T, tau[:2])
         np.testing.assert_allclose(efforts[:2], forces, rtol=0, atol=1e-8)
         np.testing.assert_allclose(efforts[2:], tau[2:], rtol=0, atol=1e-8)
 
@@ -82,7 +71,7 @@ def test_reference_masses_add_the_nut_and_block_inertia(loop, robot, q, v, a):
     # carried by the screws through the loop like the serial τ2
     tau = robot.inverse_dynamics(q, v, a)
     tau_12 = tau[:2] + np.array([0.0, 2 * izz_block * a[1]])
-    expected = np.linalg.solve(_screw_jacobian(q[1], p.L3).T, tau_12) + m_nut_block * x_dd
+    expected = np.linalg.solve(screw_jacobian(q[1], p.L3).T, tau_12) + m_nut_block * x_dd
     efforts = loop.inverse_dynamics(q, v, a)
     np.testing.assert_allclose(efforts[:2], expected, rtol=0, atol=1e-8)
     np.testing.assert_allclose(efforts[2:], tau[2:], rtol=0, atol=1e-8)
@@ -91,7 +80,7 @@ def test_reference_masses_add_the_nut_and_block_inertia(loop, robot, q, v, a):
 @given(q=in_limit_q(), v=any_v(), a=any_v())
 @settings(max_examples=30)
 def test_forward_then_inverse_dynamics_round_trip(loop, q, v, a):
-    q = _clip(q)
+    q = clip_phi2(q)
     q_tree, v_tree, a_tree = loop.tree_state(q, v, a)
     efforts = loop.inverse_dynamics(q, v, a)
     a_back, wrenches = loop.constrained_dynamics(q_tree, v_tree, efforts)
@@ -125,7 +114,7 @@ def test_only_the_massless_joints_are_regularised(loop, loop_massless):
 @settings(max_examples=40)
 def test_massless_nuts_forward_dynamics_inverts_inverse_dynamics(loop_massless, q, v, a):
     """nut_block_mass = 0 (six massless joints): forward ∘ inverse = identity to ~1e-10, both ways."""
-    q = _clip(q)
+    q = clip_phi2(q)
     q_tree, v_tree, a_tree = loop_massless.tree_state(q, v, a)
     efforts = loop_massless.inverse_dynamics(q, v, a)
     a_back = loop_massless.forward_dynamics(q_tree, v_tree, efforts)
@@ -197,12 +186,7 @@ def test_twelve_second_motion_keeps_the_loops_closed(loop):
         def rate(x, y, efforts=efforts):
             return y, loop.forward_dynamics(x, y, efforts)
 
-        k1 = rate(q_tree, v_tree)
-        k2 = rate(q_tree + dt / 2 * k1[0], v_tree + dt / 2 * k1[1])
-        k3 = rate(q_tree + dt / 2 * k2[0], v_tree + dt / 2 * k2[1])
-        k4 = rate(q_tree + dt * k3[0], v_tree + dt * k3[1])
-        q_tree = q_tree + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        v_tree = v_tree + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        q_tree, v_tree = rk4_step(rate, q_tree, v_tree, dt)
         if k % 50 == 49:
             residual = loop.closure_residual(q_tree)
             worst_closure = max(worst_closure, residual.position.max())
@@ -229,12 +213,7 @@ def test_unactuated_loop_conserves_energy(loop):
 
     e0, pe0, dt, drift = energy(q_tree, v_tree), loop.potential_energy(q_tree), 1e-3, 0.0
     for _ in range(1500):
-        k1 = rate(q_tree, v_tree)
-        k2 = rate(q_tree + dt / 2 * k1[0], v_tree + dt / 2 * k1[1])
-        k3 = rate(q_tree + dt / 2 * k2[0], v_tree + dt / 2 * k2[1])
-        k4 = rate(q_tree + dt * k3[0], v_tree + dt * k3[1])
-        q_tree = q_tree + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        v_tree = v_tree + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        q_tree, v_tree = rk4_step(rate, q_tree, v_tree, dt)
         drift = max(drift, abs(energy(q_tree, v_tree) - e0))
     exchanged = abs(loop.potential_energy(q_tree) - pe0)
     assert exchanged > 1000.0  # the test really exchanges energy
@@ -306,12 +285,7 @@ def test_baumgarte_stabilisation_closes_an_opened_loop_at_the_set_rate():
         return y, loop.forward_dynamics(x, y, np.zeros(5))
 
     for _ in range(300):
-        k1 = rate(q_tree, v_tree)
-        k2 = rate(q_tree + dt / 2 * k1[0], v_tree + dt / 2 * k1[1])
-        k3 = rate(q_tree + dt / 2 * k2[0], v_tree + dt / 2 * k2[1])
-        k4 = rate(q_tree + dt * k3[0], v_tree + dt * k3[1])
-        q_tree = q_tree + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        v_tree = v_tree + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        q_tree, v_tree = rk4_step(rate, q_tree, v_tree, dt)
     assert e0 == pytest.approx(1e-4, rel=1e-9)
     expected = (1 + 10 * 0.3) * math.exp(-10 * 0.3)
     assert loop.closure_residual(q_tree).position[0] / e0 == pytest.approx(expected, rel=1e-3)
@@ -350,7 +324,7 @@ def test_inverse_dynamics_includes_the_serial_joint_friction_by_virtual_work():
     q, v, a = np.array([0.5, 0.3, 0.6, 0.4, -0.2]), np.array([0.3, -0.2, 0.1, 0.5, 0.004]), np.ones(5)
     tau_f = b * v + fc * np.tanh(v / 0.01)
     extra = lossy.inverse_dynamics(q, v, a) - plain.inverse_dynamics(q, v, a)
-    np.testing.assert_allclose(extra[:2], np.linalg.solve(_screw_jacobian(q[1], REFERENCE.L3).T, tau_f[:2]),
+    np.testing.assert_allclose(extra[:2], np.linalg.solve(screw_jacobian(q[1], REFERENCE.L3).T, tau_f[:2]),
                                rtol=1e-10, atol=1e-9)
     np.testing.assert_allclose(extra[2:], tau_f[2:], rtol=1e-10, atol=1e-9)
 

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 from conftest import any_v, in_limit_q
+from helpers import clip_phi2, screw_jacobian
 from hypothesis import given, settings
 
 import hybrid5dof
@@ -30,18 +31,6 @@ def loop():
 @pytest.fixture(scope="module")
 def view(loop):
     return loop.serial_model()
-
-
-def _screw_jacobian(phi2: float, L3: float) -> np.ndarray:
-    """∂X/∂φ of SPEC §4, written out here: X_i = φ1 ∓ (L3/2) tan φ2."""
-    k = L3 / (2 * math.cos(phi2) ** 2)
-    return np.array([[1.0, -k], [1.0, k]])
-
-
-def _clip(q: np.ndarray) -> np.ndarray:
-    q = q.copy()
-    q[1] = float(np.clip(q[1], -0.9, 0.9))
-    return q
 
 
 @given(q=in_limit_q())
@@ -92,7 +81,7 @@ def test_inverse_dynamics_maps_by_virtual_work_to_the_closed_loop_efforts(loop, 
     and Pinocchio's constrained solver in test_closed_loop.py, the view against the solver below.)"""
     tau = view.inverse_dynamics(q, v, a)
     efforts = loop.inverse_dynamics(q, v, a)
-    forces = np.linalg.solve(_screw_jacobian(q[1], REFERENCE.L3).T, tau[:2])
+    forces = np.linalg.solve(screw_jacobian(q[1], REFERENCE.L3).T, tau[:2])
     np.testing.assert_allclose(forces, efforts[:2], rtol=1e-12, atol=1e-8)
     np.testing.assert_allclose(tau[2:], efforts[2:], rtol=1e-12, atol=1e-8)
 
@@ -100,7 +89,7 @@ def test_inverse_dynamics_maps_by_virtual_work_to_the_closed_loop_efforts(loop, 
 @given(q=in_limit_q(), v=any_v(), a=any_v())
 @settings(max_examples=25)
 def test_dynamics_identities_and_pinocchio_constrained_solver(loop, view, q, v, a):
-    q = _clip(q)
+    q = clip_phi2(q)
     M, h, g, C = view.mass_matrix(q), view.nonlinear_effects(q, v), view.gravity(q), view.coriolis_matrix(q, v)
     scale = max(1.0, np.abs(h).max(), np.abs(M @ a).max())
     np.testing.assert_allclose(view.inverse_dynamics(q, v, a), M @ a + h, rtol=0, atol=1e-10 * scale)
@@ -116,7 +105,7 @@ def test_dynamics_identities_and_pinocchio_constrained_solver(loop, view, q, v, 
     a_view = view.forward_dynamics(q, v, tau)
     np.testing.assert_allclose(view.inverse_dynamics(q, v, a_view), tau, rtol=0, atol=1e-9 * scale)
     q_tree, v_tree, _ = loop.tree_state(q, v, np.zeros(5))
-    forces = np.linalg.solve(_screw_jacobian(q[1], REFERENCE.L3).T, tau[:2])
+    forces = np.linalg.solve(screw_jacobian(q[1], REFERENCE.L3).T, tau[:2])
     a_tree = loop.forward_dynamics(q_tree, v_tree, np.concatenate([forces, tau[2:]]))
     np.testing.assert_allclose(a_view, a_tree[6:], rtol=0, atol=1e-8 * max(1.0, np.abs(a_view).max()))
     assert view.kinetic_energy(q, v) == pytest.approx(loop.kinetic_energy(q_tree, v_tree), rel=1e-12, abs=1e-12)

@@ -1,0 +1,33 @@
+"""Test-side helpers written from SPEC, independent of the package code."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+Rate = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+
+def screw_jacobian(phi2: float, L3: float) -> np.ndarray:
+    """∂X/∂φ of SPEC §4, written out here: X_i = φ1 ∓ (L3/2) tan φ2."""
+    k = L3 / (2 * math.cos(phi2) ** 2)
+    return np.array([[1.0, -k], [1.0, k]])
+
+
+def clip_phi2(q: np.ndarray, bound: float = 0.9) -> np.ndarray:
+    """A copy of ``q`` with φ2 clipped to ±bound [rad] (inside the ±53° limits)."""
+    q = q.copy()
+    q[1] = float(np.clip(q[1], -bound, bound))
+    return q
+
+
+def rk4_step(rate: Rate, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """One classical RK4 step of q̇ = rate(q, v)[0], v̇ = rate(q, v)[1]."""
+    k1 = rate(q, v)
+    k2 = rate(q + dt / 2 * k1[0], v + dt / 2 * k1[1])
+    k3 = rate(q + dt / 2 * k2[0], v + dt / 2 * k2[1])
+    k4 = rate(q + dt * k3[0], v + dt * k3[1])
+    return (q + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]),
+            v + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]))
