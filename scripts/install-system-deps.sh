@@ -1,17 +1,34 @@
 #!/usr/bin/env bash
-# Installs the Debian packages the test-suite uses (headless Chromium for the browser test).
-# Without root or apt-get it only says what is missing: the browser test then skips with the reason.
+# Installs the Debian packages the project needs on a fresh machine:
+#   (no argument)  headless Chromium, for the browser test;
+#   venv           python3-venv, when the system Python cannot create a virtual environment.
+# Without root or apt-get it only says what is missing (the browser test then skips with the reason).
 set -u
+export DEBIAN_FRONTEND=noninteractive
+
+can_apt() { [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; }
+
+install() {
+  echo "installing Debian package(s) $* ..."
+  apt-get update -qq >/dev/null && apt-get install -y -qq "$@" >/dev/null
+}
+
+if [ "${1:-}" = "venv" ]; then
+  if can_apt; then
+    version=$(python3 -c 'import sys; print(f"{sys.version_info[0]}.{sys.version_info[1]}")')
+    install "python${version}-venv" || install python3-venv
+    exit $?
+  fi
+  echo "python3 cannot create a virtual environment: install python3-venv (needs root)" >&2
+  exit 1
+fi
+
 if command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1; then
   exit 0
 fi
-if [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then
-  echo "installing Debian package chromium (for the browser test)..."
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq >/dev/null && apt-get install -y -qq chromium >/dev/null || {
-    echo "could not install chromium; the browser test will skip" >&2
-    exit 0
-  }
+if can_apt; then
+  install chromium || echo "could not install chromium; the browser test will skip" >&2
 else
   echo "chromium is not installed and this is not a root Debian machine: the browser test will skip" >&2
 fi
+exit 0
