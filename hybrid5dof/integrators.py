@@ -70,6 +70,22 @@ def _diverged(plant: SerialPlant, y: Array, t: float, threshold: float, method: 
     )
 
 
+def _nonfinite_row(plant: SerialPlant, record: Recorder, k: int, t: float, method: str) -> SimulationDiverged | None:
+    """The error to raise if the q̈ or τ recorded at row ``k`` is non-finite (its state being finite), else None.
+
+    Needed for the last row only: a non-finite q̈ or τ at an earlier row makes the next state non-finite.
+    """
+    for what, row in (("acceleration", record.qdd[k]), ("effort", record.tau[k])):
+        bad = np.flatnonzero(~np.isfinite(row))
+        if bad.size:
+            j = int(bad[0])
+            return SimulationDiverged(
+                f"simulation diverged at t = {t:.6g} s: the {what} of {plant.joint_names[j]} = {float(row[j])} "
+                f"(non-finite) with integrator={method!r}; {divergence_hint(method)}"
+            )
+    return None
+
+
 def _first_divergence(plant: SerialPlant, states: Array, first: int, last: int, dt: float,
                       threshold: float, method: str) -> SimulationDiverged | None:
     """The error for the first recorded state row in ``first..last`` that diverged, else None."""
@@ -165,6 +181,8 @@ def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_step
                 accels[k] = acc
                 if k - checked >= every or k == n_steps:
                     error = _first_divergence(plant, states, checked + 1, k, dt, threshold, method)
+                    if error is None and k == n_steps:
+                        error = _nonfinite_row(plant, record, k, t, method)
                     if error is not None:
                         reported = error
                         raise error
@@ -271,6 +289,9 @@ def _integrate_general(plant: SerialPlant, law: Law, y0: Array, dt: float, n_ste
         q, v = measure(y[:ms])
         record.q[k], record.v[k], record.qdd[k], record.tau[k] = q, v, accel, tau
         if k == n_steps:
+            error = _nonfinite_row(plant, record, k, t, method)
+            if error is not None:
+                raise error
             break
         continuous = not sampled
         if rk4:

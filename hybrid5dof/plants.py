@@ -33,6 +33,7 @@ class SerialPlant:
         self.data = robot.model.createData()  # own data: the controller may use robot.data
         self.n = int(robot.nv)
         self.size = 2 * self.n
+        self.joint_names = list(robot.joint_names)  # serial joints, those of the recorded q̈ and τ
         self.names = [f"{name} position" for name in robot.joint_names] + [
             f"{name} velocity" for name in robot.joint_names
         ]
@@ -58,6 +59,9 @@ class SerialPlant:
             external = np.asarray(self.disturbance(t, q, v), dtype=float)
             if external.shape != (self.n,):
                 raise InvalidInput(f"disturbance(t, q, v) must return shape ({self.n},), got {external.shape}")
+            if not np.all(np.isfinite(external)):
+                raise InvalidInput(f"disturbance(t, q, v) must return finite efforts [N or N·m], got {external} "
+                                   f"at t = {t:.6g} s")
             effort += external
         if self.friction is not None:
             effort -= self.friction.torque(v)

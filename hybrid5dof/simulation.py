@@ -174,10 +174,23 @@ def _screw_records(robot: Any, q: Array, tau: Array) -> tuple[Array | None, Arra
     return np.column_stack([x1, x2]), np.asarray(forces)
 
 
-def _steps(duration: float, dt: float, control_period: float | None) -> tuple[int, int]:
+def _require(value: Any, what: str, attributes: tuple[str, ...]) -> None:
+    """Raise :class:`InvalidInput` naming ``what`` if ``value`` lacks one of ``attributes``."""
+    missing = [name for name in attributes if not hasattr(value, name)]
+    if missing:
+        raise InvalidInput(f"{what} must have {', '.join(attributes)}; {type(value).__name__} {value!r:.60} "
+                           f"has no {', '.join(missing)}")
+
+
+def _steps(duration: float, dt: float, control_period: float | None, *, default: bool = False) -> tuple[int, int]:
+    """Steps of ``dt`` in ``duration`` and steps per control period (0: continuous), checked."""
     n_steps = round(duration / dt)
     if n_steps < 1 or abs(n_steps * dt - duration) > 1e-6 * dt + 1e-12 * duration:
-        raise InvalidInput(f"duration = {duration!r} s must be a positive multiple of dt = {dt!r} s")
+        multiples = sorted({max(1, math.floor(duration / dt)), max(1, math.ceil(duration / dt))})
+        choices = " or ".join(f"{m * dt:.6g}" for m in multiples)
+        hint = f"pass duration = {choices} s (or a dt dividing it)" if duration > 0 else "pass a duration > 0"
+        source = " (the trajectory's duration)" if default else ""
+        raise InvalidInput(f"duration = {duration!r} s{source} must be a positive multiple of dt = {dt!r} s: {hint}")
     if control_period is None:
         return n_steps, 0
     ratio = control_period / dt
@@ -241,6 +254,9 @@ def simulate(
         InfeasibleTrajectory: the reference leaves the joint limits (unless allowed).
         SimulationDiverged: the state became non-finite or exceeded ``divergence_threshold``.
     """
+    _require(robot, "robot (a hybrid5dof.Robot)", ("model", "nq", "nv", "joint_names", "q_lower", "q_upper"))
+    _require(trajectory, "trajectory", ("joint", "duration", "name"))
+    _require(controller, "controller", ("output", "initial_state", "reset"))
     dt = as_finite_float(dt, "dt")
     if dt <= 0.0:
         raise InvalidInput(f"dt must be > 0 s, got {dt!r}")
@@ -255,6 +271,7 @@ def simulate(
     built = plant is None and plant_for is not None
     if plant is None:
         plant = robot if plant_for is None else plant_for(robot)
+    _require(plant, "plant (a hybrid5dof.Robot)", ("model", "nv", "joint_names"))
     if plant.nv != robot.nv or plant.joint_names != robot.joint_names:
         raise InvalidInput(f"plant joints {plant.joint_names} differ from the robot's {robot.joint_names}")
     if check_plant is not None:
@@ -270,9 +287,10 @@ def simulate(
     threshold = as_finite_float(divergence_threshold, "divergence_threshold")
     if threshold <= 0.0:
         raise InvalidInput(f"divergence_threshold must be > 0, got {threshold!r}")
-    duration = trajectory.duration if duration is None else as_finite_float(duration, "duration")
+    default_duration = duration is None
+    duration = as_finite_float(trajectory.duration if default_duration else duration, "duration")
     period = None if control_period is None else as_finite_float(control_period, "control_period")
-    n_steps, hold = _steps(duration, dt, period)
+    n_steps, hold = _steps(duration, dt, period, default=default_duration)
     _check_step(controller, integrator, dt, period)
     if disturbance is not None and not callable(disturbance):
         raise InvalidInput(f"disturbance must be callable(t, q, v) -> tau_ext, got {disturbance!r}")

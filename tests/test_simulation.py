@@ -240,3 +240,93 @@ def test_screw_records_and_tool_poses(robot, params):
     fd = (history.qd[2:] - history.qd[:-2]) / (2e-3)
     np.testing.assert_allclose(history.qdd[1:-1], fd, rtol=1e-3, atol=5e-3)
     np.testing.assert_allclose(history.qdd, history.qdd_ref, atol=1e-5)
+
+
+# -- what a duck-typed controller or a disturbance returns is checked --------------------------
+class ReturnsThis:
+    """Test-side duck controller returning gravity-holding efforts, or what ``out(t, q)`` gives."""
+
+    name = "probe"
+
+    def __init__(self, robot, out=None, x_dot=None, n_states: int = 0) -> None:
+        self.robot, self.out, self.n_states = robot, out, n_states
+        self.x_dot = np.zeros(n_states) if x_dot is None else x_dot
+
+    def reset(self) -> None:
+        pass
+
+    def initial_state(self, q, v, reference):
+        return np.zeros(self.n_states)
+
+    def output(self, t, q, v, reference, x):
+        tau = self.robot.gravity(q) if self.out is None else self.out(t, q)
+        return tau, self.x_dot
+
+
+HOLD = trajectory.quintic(Q_START, Q_START, 0.05)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "semi-implicit-euler"])
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        # a (1,) or scalar x_dot used to broadcast into all 3 states without a word
+        ({"x_dot": np.ones(1), "n_states": 3}, r"x_dot returned by the probe's output.*must have shape \(3,\), "
+                                               r"got shape \(1,\)"),
+        ({"x_dot": 1.0, "n_states": 3}, r"x_dot .* must have shape \(3,\), got shape \(\)"),
+        ({"out": lambda t, q: 1.0}, r"at t = 0 s: tau returned by the probe's output.*shape \(5,\), got shape \(\)"),
+        ({"out": lambda t, q: np.ones(3)}, r"tau returned by the probe's output.*shape \(5,\), got shape \(3,\)"),
+        ({"out": lambda t, q: np.full(5, np.nan if t > 0.0495 else 0.0)}, r"at t = 0.05 s: tau .* must be finite"),
+    ],
+)
+def test_a_duck_controllers_bad_output_is_refused_naming_it(robot, integrator, kwargs, message):
+    with pytest.raises(InvalidInput, match=message):
+        simulate(robot, HOLD, ReturnsThis(robot, **kwargs), 1e-3, integrator=integrator)
+    with pytest.raises(InvalidInput, match=message):  # the sampled (general) loop too
+        simulate(robot, HOLD, ReturnsThis(robot, **kwargs), 1e-3, integrator=integrator, control_period=2e-3)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "semi-implicit-euler"])
+def test_a_non_finite_disturbance_is_refused_even_at_the_last_instant(robot, integrator):
+    # Euler evaluates the plant at t = duration only to record q̈ there: that row used to hold NaN
+    late_nan = lambda t, q, v: np.full(5, np.nan if t > 0.0495 else 0.0)  # noqa: E731
+    with pytest.raises(InvalidInput, match=r"disturbance\(t, q, v\) must return finite efforts .* at t = 0.05 s"):
+        simulate(robot, HOLD, ReturnsThis(robot), 1e-3, integrator=integrator, disturbance=late_nan)
+
+
+@pytest.mark.parametrize("control_period", [None, 1e-3])
+def test_an_overflowing_last_acceleration_is_a_divergence_not_a_nan_in_the_history(robot, control_period):
+    def kick(t, q):  # finite, but φ5's ≈0.4 kg·m² turns 1e308 N·m into an infinite acceleration
+        tau = robot.gravity(q)
+        tau[4] = 1e308 if t > 0.0495 else tau[4]
+        return tau
+
+    with pytest.raises(SimulationDiverged, match=r"t = 0.05 s: the acceleration of phi\d = (nan|inf|-inf)"):
+        simulate(robot, HOLD, ReturnsThis(robot, out=kick), 1e-3, integrator="semi-implicit-euler",
+                 control_period=control_period)
+
+
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        ((None, HOLD, "ct"), r"robot \(a hybrid5dof.Robot\) must have model, .*; NoneType None has no model"),
+        (("robot", None, "ct"), r"trajectory must have joint, duration, name; NoneType None has no joint"),
+        (("robot", HOLD, None), r"controller must have output, initial_state, reset; NoneType None has no output"),
+    ],
+)
+def test_wrong_objects_are_refused_naming_the_argument(robot, arguments, message):
+    ct = control.ComputedTorque(robot)
+    real = [robot if a == "robot" else ct if a == "ct" else a for a in arguments]
+    with pytest.raises(InvalidInput, match=message):
+        simulate(*real, 1e-3)
+    with pytest.raises(InvalidInput, match=r"plant \(a hybrid5dof.Robot\) must have model, nv, joint_names; str"):
+        simulate(robot, HOLD, ct, 1e-3, plant="heavy")
+
+
+def test_a_trajectory_duration_off_the_grid_names_its_source_and_the_nearest_multiples(robot):
+    odd = trajectory.quintic(Q_START, Q_START, 0.0105)
+    with pytest.raises(InvalidInput, match=r"duration = 0.0105 s \(the trajectory's duration\) must be a positive "
+                                           r"multiple of dt = 0.001 s: pass duration = 0.01 or 0.011 s"):
+        simulate(robot, odd, control.ComputedTorque(robot), 1e-3)
+    with pytest.raises(InvalidInput, match=r"duration = 0.05 s \(the trajectory's duration\) .* pass duration = 1 s"):
+        simulate(robot, HOLD, control.ComputedTorque(robot), 1.0)

@@ -260,9 +260,24 @@ def controller_law(controller: Any, q_ref: Array, qd_ref: Array, qdd_ref: Array,
         return law, True
     samples = [make_sample(q, qd, qdd) for q, qd, qdd in zip(q_ref, qd_ref, qdd_ref, strict=True)]
     output = controller.output
+    # a duck-typed controller's results are checked at every call: a scalar or (1,) x_dot would
+    # otherwise broadcast silently into the state, a wrong tau fail deep inside Pinocchio
+    name = getattr(controller, "name", type(controller).__name__)
+    tau_shape, x_shape = (q_ref.shape[1],), (int(getattr(controller, "n_states", 0)),)
+    tau_name = f"tau returned by the {name}'s output(t, q, v, reference, x) (one effort per joint)"
+    x_name = f"x_dot returned by the {name}'s output(t, q, v, reference, x) (n_states = {x_shape[0]})"
 
     def checked_law(t: float, i: int, q: Array, v: Array, qv: Array, x: Array) -> tuple[Array, Array]:
-        return output(t, q, v, samples[i], x)
+        result = output(t, q, v, samples[i], x)
+        try:
+            tau, x_dot = result
+        except (TypeError, ValueError) as exc:
+            raise InvalidInput(f"the {name}'s output(t, q, v, reference, x) must return a pair (tau, x_dot), "
+                               f"got {result!r}") from exc
+        try:
+            return fast_vector(tau, tau_shape, tau_name), fast_vector(x_dot, x_shape, x_name)
+        except InvalidInput as exc:
+            raise InvalidInput(f"at t = {t:.6g} s: {exc}") from exc
 
     return checked_law, False
 
