@@ -48,10 +48,15 @@ def max_stable_step(controller: Any, integrator: str = "rk4", control_period: fl
     Args:
         controller: any controller; only ``fastest_rate`` [rad/s] (``None``/absent = not stiff) is read.
         integrator: one of :data:`INTEGRATORS`.
-        control_period: ``None`` for continuous control, else the sampling period [s].
+        control_period: ``None`` for continuous control, else the sampling period [s], > 0.
+
+    Raises:
+        InvalidInput: an unknown integrator, a non-positive period or ``fastest_rate``.
     """
     if integrator not in STABILITY_BOUNDS:
         raise InvalidInput(f"integrator must be one of {list(INTEGRATORS)}, got {integrator!r}")
+    if control_period is not None and not as_finite_float(control_period, "control_period") > 0.0:
+        raise InvalidInput(f"control_period must be > 0 s (or None for continuous control), got {control_period!r}")
     rate = getattr(controller, "fastest_rate", None)
     if rate is None:
         return math.inf
@@ -93,8 +98,11 @@ def mass_perturbed(params: Params, error: float) -> Params:
         error: relative mass error, > −1 (0.2 = 20 % heavier).
 
     Raises:
-        InvalidInput: ``error`` is not finite or ≤ −1.
+        InvalidInput: ``params`` is not a :class:`Params`; ``error`` is not finite or ≤ −1.
     """
+    if not isinstance(params, Params):
+        raise InvalidInput(f"params must be a hybrid5dof.Params (e.g. robot.params), got {type(params).__name__} "
+                           f"{params!r:.60}")
     error = as_finite_float(error, "mass error")
     if error <= -1.0:
         raise InvalidInput(f"mass error must be > -1 (a relative change), got {error!r}")

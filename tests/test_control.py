@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 import hybrid5dof
 from hybrid5dof.control import ComputedTorque, IndependentJointPID, PDGravity, SlidingMode, pid_step_scenario
-from hybrid5dof.control.dc_motor import DCMotor
+from hybrid5dof.control.dc_motor import REPORT_MOTOR, DCMotor
 from hybrid5dof.errors import InvalidInput
 from hybrid5dof.params import REFERENCE
 
@@ -30,6 +30,8 @@ class Sample(NamedTuple):
 
 
 Q_CENTRE = np.array([0.8, 0.1, 0.6, 0.0, 0.0])
+# SPEC §6 PID, parallel form P + I/s + D·N/(1 + N/s)
+P, I, D, N = 2873.62283256097, 18485.7039211383, 95.6806561043878, 11196.5093281835
 
 
 def rk4(plant: hybrid5dof.Robot, controller, reference: Callable[[float], Sample], q0, v0, t_end: float, dt: float):
@@ -251,6 +253,15 @@ def test_joint_pid_starts_bumplessly_and_reflects_the_rotor(robot) -> None:
         (lambda r: SlidingMode(r, boundary=math.inf), r"boundary\[0\] = inf is invalid"),
         (lambda r: SlidingMode(r, model_error=-0.1), r"model_error\[0\] = -0.1 is invalid: .* ≥ 0"),
         (lambda r: IndependentJointPID(r, gear_ratio=[1, 2, 3]), r"gear_ratio must be a scalar or have shape \(5,\)"),
+        (lambda r: ComputedTorque(None), r"ComputedTorque needs a robot model \(a hybrid5dof.Robot.*got NoneType"),
+        (lambda r: PDGravity(r.params, 1.0, 1.0), r"PDGravity needs a robot model .*got Params"),
+        (lambda r: SlidingMode("robot"), r"SlidingMode needs a robot model .*got str 'robot'"),
+        (lambda r: IndependentJointPID(None), r"IndependentJointPID needs a robot model"),
+        (lambda r: IndependentJointPID(r, motor="maxon"), r"motor must be a hybrid5dof.control.DCMotor, got str"),
+        (lambda r: IndependentJointPID(r, pid=REPORT_MOTOR), r"pid must be a hybrid5dof.control.PIDGains, got DCMotor"),
+        # any truthy value used to switch the prefilter on: "no" included
+        (lambda r: IndependentJointPID(r, prefilter="no"), r"prefilter must be True or False, got 'no'"),
+        (lambda r: IndependentJointPID(r, preload_gravity=0), r"preload_gravity must be True or False, got 0"),
     ],
 )
 def test_bad_gains_are_rejected(robot, make, match: str) -> None:
@@ -302,3 +313,29 @@ def test_computed_torque_tracks_the_saddle_exactly_with_an_exact_model(robot) ->
     t, qs, _ = rk4(robot, ComputedTorque(robot), saddle.joint, start.q, start.qd, 0.3, 1e-3)
     errors = np.array([saddle.joint(tk).q - q for tk, q in zip(t, qs, strict=True)])
     assert np.abs(errors).max() < 1e-8
+
+
+def test_helper_methods_check_their_inputs(robot) -> None:
+    reference = fixed(Q_CENTRE)(0.0)
+    with pytest.raises(InvalidInput, match=r"q must have shape \(5,\), got shape \(3,\)"):
+        SlidingMode(robot).sliding_variable(np.zeros(3), np.zeros(5), reference)
+    pid = IndependentJointPID(robot)
+    with pytest.raises(InvalidInput, match=r"x \(controller state\) must have shape \(20,\), got shape \(3,\)"):
+        pid.voltages(Q_CENTRE, reference, np.zeros(3))
+    with pytest.raises(InvalidInput, match=r"q must be finite"):
+        pid.voltages(np.full(5, math.nan), reference, np.zeros(20))
+    with pytest.raises(InvalidInput, match=r"the independent-joint PID's plant needs a robot model.*got str"):
+        pid.plant_for("plant")
+    with pytest.raises(InvalidInput, match=r"plant needs a robot model.*got NoneType"):
+        pid.check_plant(None)
+
+
+def test_joint_pid_voltage_is_the_pid_law_written_out(robot) -> None:
+    """V = P e + I x_I + D N (e − x_D), e = r_f − G q, from the state layout [x_I, x_D, i, r_f]."""
+    pid = IndependentJointPID(robot, gear_ratio=[1000.0, 100.0, 1000.0, 100.0, 100.0])
+    x = np.linspace(-0.3, 0.4, 20)
+    x_i, x_d, r_f = x[:5], x[5:10], x[15:]
+    q = Q_CENTRE
+    e = r_f - np.array([1000.0, 100.0, 1000.0, 100.0, 100.0]) * q
+    expected = P * e + I * x_i + D * N * (e - x_d)
+    np.testing.assert_allclose(pid.voltages(q, fixed(Q_CENTRE)(0.0), x), expected, rtol=1e-12)

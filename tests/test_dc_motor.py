@@ -139,6 +139,9 @@ def test_summary_is_plain_numbers() -> None:
         ({"load_torque": math.nan}, r"load_torque must be finite"),
         ({"reference": 0.0}, r"reference step height must be ≠ 0"),
         ({"dt": 0.0}, r"dt must be finite and > 0, got 0.0"),
+        ({"prefilter": "off"}, r"prefilter must be True or False, got 'off'"),  # was truthy: filter on
+        ({"motor": 0.01}, r"motor must be a DCMotor, got float"),
+        ({"pid": DCMotor()}, r"pid must be a PIDGains, got DCMotor"),
     ],
 )
 def test_scenario_rejects_bad_arguments(kwargs: dict, match: str) -> None:

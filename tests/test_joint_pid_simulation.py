@@ -216,3 +216,9 @@ def test_joint_pid_is_refused_on_the_closed_loop_plant():
     with pytest.raises(InvalidInput, match="adds motor rotors .* closed_loop=True drives the screws"):
         hybrid5dof.simulate(robot, trajectory.saddle(), IndependentJointPID(robot), dt=1e-4, duration=0.01,
                             closed_loop=True)
+
+
+@pytest.mark.parametrize("period", [0.0, -1e-3, math.nan])
+def test_max_stable_step_refuses_a_non_positive_control_period(robot, period):
+    with pytest.raises(InvalidInput, match=r"control_period must (be > 0 s|be finite)"):
+        max_stable_step(IndependentJointPID(robot), "rk4", period)

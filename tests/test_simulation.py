@@ -112,6 +112,8 @@ def test_mass_perturbed_scales_the_moving_mass(params):
     assert heavier.nut_block_mass == pytest.approx(1.2 * params.nut_block_mass)
     with pytest.raises(InvalidInput, match=r"mass error must be > -1"):
         mass_perturbed(params, -1.0)
+    with pytest.raises(InvalidInput, match=r"params must be a hybrid5dof.Params \(e.g. robot.params\), got NoneType"):
+        mass_perturbed(None, 0.2)
 
 
 # -- integrators ---------------------------------------------------------------------------

@@ -33,11 +33,13 @@ __all__ = [
     "Controller",
     "Law",
     "ReferenceLike",
+    "as_flag",
     "as_gain",
     "check_reference",
     "controller_law",
     "model_friction",
     "plain_gain",
+    "robot_size",
     "simulation_law",
 ]
 
@@ -83,6 +85,29 @@ def as_gain(value: Any, size: int, name: str, *, allow_zero: bool = False) -> Ar
             bound = "≥ 0" if allow_zero else "> 0"
             raise InvalidInput(f"{name}[{i}] = {float(entry)!r} is invalid: gains must be finite and {bound}")
     return array
+
+
+def robot_size(robot: Any, controller: str) -> int:
+    """Number of joints ``robot.nv`` of a controller's model, checked to be a robot.
+
+    Raises:
+        InvalidInput: ``robot`` has no ``model`` or ``nv`` (e.g. ``None`` or a parameter set).
+    """
+    if not (hasattr(robot, "model") and hasattr(robot, "nv")):
+        raise InvalidInput(f"{controller} needs a robot model (a hybrid5dof.Robot, e.g. hybrid5dof.load()), "
+                           f"got {type(robot).__name__} {robot!r:.60}")
+    return int(robot.nv)
+
+
+def as_flag(value: Any, name: str) -> bool:
+    """Return ``value`` as a bool, refusing anything but True/False (``"no"`` is not False).
+
+    Raises:
+        InvalidInput: ``value`` is not a bool.
+    """
+    if isinstance(value, bool | np.bool_):
+        return bool(value)
+    raise InvalidInput(f"{name} must be True or False, got {value!r}")
 
 
 def check_reference(reference: Any, size: int) -> tuple[Array, Array, Array]:

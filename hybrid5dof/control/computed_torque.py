@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from .base import Array, Controller, Law, as_gain, check_reference, plain_gain
+from .base import Array, Controller, Law, as_gain, check_reference, plain_gain, robot_size
 
 __all__ = ["ComputedTorque"]
 
@@ -41,7 +41,7 @@ class ComputedTorque(Controller):
 
     def __init__(self, robot: Any, kp: Any = 25.0, kd: Any = 10.0) -> None:
         self.robot = robot
-        self.nv = int(robot.nv)
+        self.nv = robot_size(robot, "ComputedTorque")
         self.kp = as_gain(kp, self.nv, "kp")
         self.kd = as_gain(kd, self.nv, "kd")
         self.name = "computed torque"

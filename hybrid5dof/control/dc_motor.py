@@ -216,8 +216,15 @@ def pid_step_scenario(
         A :class:`StepResponse` (time, reference, angle, voltage, load and its metrics).
 
     Raises:
-        InvalidInput: a time or amplitude is non-finite or out of range.
+        InvalidInput: a time or amplitude is non-finite or out of range; ``motor``, ``pid`` or
+            ``prefilter`` of the wrong type.
     """
+    if not isinstance(motor, DCMotor):
+        raise InvalidInput(f"motor must be a DCMotor, got {type(motor).__name__} {motor!r:.60}")
+    if not isinstance(pid, PIDGains):
+        raise InvalidInput(f"pid must be a PIDGains, got {type(pid).__name__} {pid!r:.60}")
+    if not isinstance(prefilter, bool | np.bool_):
+        raise InvalidInput(f"prefilter must be True or False, got {prefilter!r}")
     t_end = _positive(t_end, "t_end")
     t_load = as_finite_float(load_step_time, "load_step_time")
     if not 0.0 < t_load < t_end:

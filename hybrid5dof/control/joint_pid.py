@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import InvalidInput
-from .base import Array, Controller, as_gain, check_reference, plain_gain
+from .base import Array, Controller, as_flag, as_gain, check_reference, plain_gain, robot_size
 from .dc_motor import REPORT_MOTOR, REPORT_PID, DCMotor, PIDGains, closed_loop_poles
 
 __all__ = ["PRISMATIC_GEAR", "REVOLUTE_GEAR", "IndependentJointPID"]
@@ -73,7 +73,8 @@ class IndependentJointPID(Controller):
             (a bumpless start); otherwise start from zero current.
 
     Raises:
-        InvalidInput: a gear ratio is non-finite, non-positive or of the wrong shape.
+        InvalidInput: ``robot`` is not a robot; a gear ratio is non-finite, non-positive or of the
+            wrong shape; ``motor``/``pid`` of the wrong type; a flag that is not a bool.
     """
 
     def __init__(
@@ -87,12 +88,16 @@ class IndependentJointPID(Controller):
         preload_gravity: bool = True,
     ) -> None:
         self.robot = robot
-        self.nv = int(robot.nv)
+        self.nv = robot_size(robot, "IndependentJointPID")
         self.gear = _default_gears(robot) if gear_ratio is None else as_gain(gear_ratio, self.nv, "gear_ratio")
+        if not isinstance(motor, DCMotor):
+            raise InvalidInput(f"motor must be a hybrid5dof.control.DCMotor, got {type(motor).__name__} {motor!r:.60}")
+        if not isinstance(pid, PIDGains):
+            raise InvalidInput(f"pid must be a hybrid5dof.control.PIDGains, got {type(pid).__name__} {pid!r:.60}")
         self.motor = motor
         self.pid = pid
-        self.prefilter = bool(prefilter)
-        self.preload_gravity = bool(preload_gravity)
+        self.prefilter = as_flag(prefilter, "prefilter")
+        self.preload_gravity = as_flag(preload_gravity, "preload_gravity")
         self.n_states = (4 if self.prefilter else 3) * self.nv
         self.name = "independent-joint PID"
 
@@ -126,6 +131,8 @@ class IndependentJointPID(Controller):
 
     def _has_rotors(self, robot: Any) -> tuple[Array, Array, NDArray[np.bool_]]:
         """The robot's armature and viscous friction (nv,), and a mask of joints missing the rotor."""
+        if robot_size(robot, f"the {self.name}'s plant") != self.nv:
+            raise InvalidInput(f"robot has {robot.nv} joints, the {self.name} drives {self.nv}")
         armature = np.asarray(robot.model.armature, dtype=float)
         friction = getattr(robot, "friction", None)
         viscous = np.zeros(self.nv) if friction is None else np.asarray(friction.viscous, dtype=float)
@@ -148,8 +155,6 @@ class IndependentJointPID(Controller):
         from ..dynamics import JointFriction
         from ..robot import Robot
 
-        if robot.nv != self.nv:
-            raise InvalidInput(f"robot has {robot.nv} joints, the {self.name} drives {self.nv}")
         armature, viscous, missing = self._has_rotors(robot)
         if not np.any(missing):
             return robot
@@ -199,12 +204,15 @@ class IndependentJointPID(Controller):
         return np.concatenate(blocks)
 
     def voltages(self, q: Array, reference: Any, x: Array) -> Array:
-        """Motor voltages ``V`` [V], shape (nv,)."""
-        return self._voltage_and_derivatives(q, reference, x)[0]
+        """Motor voltages ``V`` [V], shape (nv,), at joint positions ``q`` (nv,) and state ``x`` (n_states,).
 
-    def _voltage_and_derivatives(self, q: Array, reference: Any, x: Array) -> tuple[Array, Array, Array, Array]:
+        Raises:
+            InvalidInput: ``q``, ``x`` or the reference has the wrong shape or is not finite.
+        """
+        q, _ = self.check_measurement(q, np.zeros(self.nv))
+        x = self.check_state(x)
         qd, _, _ = check_reference(reference, self.nv)
-        return self._voltage_terms(q, qd, x)
+        return self._voltage_terms(q, qd, x)[0]
 
     def _voltage_terms(self, q: Array, qd: Array, x: Array) -> tuple[Array, Array, Array, Array]:
         x_i, x_d, _, r_f = self._split(x)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .base import Array, Controller, as_gain, plain_gain
+from .base import Array, Controller, as_gain, plain_gain, robot_size
 
 __all__ = ["PDGravity"]
 
@@ -35,7 +35,7 @@ class PDGravity(Controller):
 
     def __init__(self, robot: Any, kp: Any, kd: Any) -> None:
         self.robot = robot
-        self.nv = int(robot.nv)
+        self.nv = robot_size(robot, "PDGravity")
         self.kp = as_gain(kp, self.nv, "kp")
         self.kd = as_gain(kd, self.nv, "kd")
         self.name = "PD + gravity"

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from .base import Array, Controller, as_gain, check_reference, model_friction, plain_gain
+from .base import Array, Controller, as_gain, check_reference, model_friction, plain_gain, robot_size
 
 __all__ = ["SlidingMode"]
 
@@ -60,7 +60,7 @@ class SlidingMode(Controller):
         boundary: Any = 0.02,
     ) -> None:
         self.robot = robot
-        self.nv = int(robot.nv)
+        self.nv = robot_size(robot, "SlidingMode")
         self.lam = as_gain(lam, self.nv, "lam")
         self.kd = as_gain(kd, self.nv, "kd")
         self.model_error = as_gain(model_error, self.nv, "model_error", allow_zero=True)
@@ -69,7 +69,12 @@ class SlidingMode(Controller):
         self.name = "sliding mode"
 
     def sliding_variable(self, q: Array, v: Array, reference: Any) -> Array:
-        """``s = ė + Λ e`` with ``e = q − qd`` [m/s or rad/s], shape (nv,)."""
+        """``s = ė + Λ e`` with ``e = q − qd`` [m/s or rad/s], shape (nv,).
+
+        Raises:
+            InvalidInput: ``q``, ``v`` or the reference has the wrong shape or is not finite.
+        """
+        q, v = self.check_measurement(q, v)
         qd, qd_dot, _ = check_reference(reference, self.nv)
         return (v - qd_dot) + self.lam * (q - qd)
 
