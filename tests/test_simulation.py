@@ -332,3 +332,51 @@ def test_a_trajectory_duration_off_the_grid_names_its_source_and_the_nearest_mul
         simulate(robot, odd, control.ComputedTorque(robot), 1e-3)
     with pytest.raises(InvalidInput, match=r"duration = 0.05 s \(the trajectory's duration\) .* pass duration = 1 s"):
         simulate(robot, HOLD, control.ComputedTorque(robot), 1.0)
+
+
+class ClockStates(ReturnsThis):
+    """States ẋ = [t³, −a x₂], x(0) = [0, 1]; τ = g(q) + [0, 0, 0, x₁, x₂] shows them in the History."""
+
+    name = "clock"
+    decay = 20.0
+
+    def __init__(self, robot) -> None:
+        super().__init__(robot, n_states=2)
+
+    def initial_state(self, q, v, reference):
+        return np.array([0.0, 1.0])
+
+    def output(self, t, q, v, reference, x):
+        tau = self.robot.gravity(q)
+        tau[3:] += x
+        return tau, np.array([t**3, -self.decay * x[1]])
+
+
+def _observed_states(robot, history) -> np.ndarray:
+    gravity = np.array([robot.gravity(q) for q in history.q])
+    return history.tau[:, 3:] - gravity[:, 3:]
+
+
+def test_controller_states_follow_each_schemes_own_recursion(robot):
+    """RK4 is Simpson's rule on t³ (exact: x₁ = t⁴/4) and multiplies x₂ by R(−a·dt) per step, R the
+    degree-4 Taylor polynomial of exp; Euler gives x₁ = dt⁴ (k(k−1)/2)², x₂ = (1 − a·dt)^k; a sampled
+    controller does Euler once per period T and holds the result (and the effort) in between."""
+    dt, a = 1e-3, ClockStates.decay
+    k = np.arange(51)
+    z = -a * dt
+    r4 = 1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24
+    cases = {
+        ("rk4", None): (k * dt) ** 4 / 4, ("semi-implicit-euler", None): dt**4 * (k * (k - 1) / 2) ** 2,
+    }
+    expected_x2 = {("rk4", None): r4**k, ("semi-implicit-euler", None): (1 + z) ** k}
+    n = k // 5  # control instants every T = 5 dt, held in between
+    for method in ("rk4", "semi-implicit-euler"):
+        cases[(method, 5e-3)] = (5 * dt) ** 4 * (n * (n - 1) / 2) ** 2
+        expected_x2[(method, 5e-3)] = (1 - a * 5 * dt) ** n
+    for (method, period), x1 in cases.items():
+        history = simulate(robot, HOLD, ClockStates(robot), dt, integrator=method, control_period=period)
+        rows = slice(None) if period is None else slice(None, None, 5)  # τ held: g(q) moved on since
+        observed = _observed_states(robot, history)[rows]
+        np.testing.assert_allclose(observed[:, 0], x1[rows], rtol=1e-9, atol=1e-14, err_msg=f"{method}, {period}")
+        np.testing.assert_allclose(observed[:, 1], expected_x2[(method, period)][rows], rtol=1e-12, atol=1e-12,
+                                   err_msg=f"{method}, {period}")
