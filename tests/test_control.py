@@ -339,3 +339,19 @@ def test_joint_pid_voltage_is_the_pid_law_written_out(robot) -> None:
     e = r_f - np.array([1000.0, 100.0, 1000.0, 100.0, 100.0]) * q
     expected = P * e + I * x_i + D * N * (e - x_d)
     np.testing.assert_allclose(pid.voltages(q, fixed(Q_CENTRE)(0.0), x), expected, rtol=1e-12)
+
+
+@given(q=in_limit_q(), v=any_v(), qd=in_limit_q(), qd_dot=any_v(), qd_ddot=any_v(10.0))
+def test_sliding_mode_closed_loop_is_the_slotine_li_law_written_out(robot, q, v, qd, qd_dot, qd_ddot) -> None:
+    """Exact model: M ṡ + C s = −M Kd s − K sat(s/φ), K = ρ|M q̈r + C q̇r + g| + η diag M (signs and layer)."""
+    lam, kd, rho, eta, phi = 4.0, 3.0, 0.3, 2.0, 0.05
+    controller = SlidingMode(robot, lam=lam, kd=kd, model_error=rho, eta=eta, boundary=phi)
+    tau, _ = controller.output(0.0, q, v, Sample(qd, qd_dot, qd_ddot), np.zeros(0))
+    e, e_dot = q - qd, v - qd_dot
+    s = e_dot + lam * e
+    vr, ar = qd_dot - lam * e, qd_ddot - lam * e_dot
+    M, C = robot.mass_matrix(q), robot.coriolis_matrix(q, v)
+    K = rho * np.abs(M @ ar + C @ vr + robot.gravity(q)) + eta * np.diag(M)
+    s_dot = (robot.forward_dynamics(q, v, tau) - qd_ddot) + lam * e_dot
+    saturated = np.clip(s / phi, -1.0, 1.0)  # linear inside |s| < φ, ±1 outside
+    np.testing.assert_allclose(M @ s_dot + C @ s, -M @ (kd * s) - K * saturated, rtol=1e-7, atol=1e-6)
