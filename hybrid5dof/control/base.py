@@ -290,6 +290,7 @@ def controller_law(controller: Any, q_ref: Array, qd_ref: Array, qdd_ref: Array,
     name = getattr(controller, "name", type(controller).__name__)
     tau_shape, x_shape = (q_ref.shape[1],), (int(getattr(controller, "n_states", 0)),)
     tau_name = f"tau returned by the {name}'s output(t, q, v, reference, x) (one effort per joint)"
+    stateful = x_shape[0] > 0
     x_name = f"x_dot returned by the {name}'s output(t, q, v, reference, x) (n_states = {x_shape[0]})"
 
     def checked_law(t: float, i: int, q: Array, v: Array, qv: Array, x: Array) -> tuple[Array, Array]:
@@ -300,7 +301,8 @@ def controller_law(controller: Any, q_ref: Array, qd_ref: Array, qdd_ref: Array,
             raise InvalidInput(f"the {name}'s output(t, q, v, reference, x) must return a pair (tau, x_dot), "
                                f"got {result!r}") from exc
         try:
-            return fast_vector(tau, tau_shape, tau_name), fast_vector(x_dot, x_shape, x_name)
+            # with no states x_dot is never read: only tau needs the check
+            return fast_vector(tau, tau_shape, tau_name), (fast_vector(x_dot, x_shape, x_name) if stateful else x_dot)
         except InvalidInput as exc:
             raise InvalidInput(f"at t = {t:.6g} s: {exc}") from exc
 
