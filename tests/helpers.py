@@ -8,6 +8,7 @@ from collections.abc import Callable
 import numpy as np
 
 Rate = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+TimeRate = Callable[[float, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 
 def screw_jacobian(phi2: float, L3: float) -> np.ndarray:
@@ -25,9 +26,14 @@ def clip_phi2(q: np.ndarray, bound: float = 0.9) -> np.ndarray:
 
 def rk4_step(rate: Rate, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """One classical RK4 step of q̇ = rate(q, v)[0], v̇ = rate(q, v)[1]."""
-    k1 = rate(q, v)
-    k2 = rate(q + dt / 2 * k1[0], v + dt / 2 * k1[1])
-    k3 = rate(q + dt / 2 * k2[0], v + dt / 2 * k2[1])
-    k4 = rate(q + dt * k3[0], v + dt * k3[1])
+    return rk4_step_t(lambda _t, x, y: rate(x, y), 0.0, q, v, dt)
+
+
+def rk4_step_t(rate: TimeRate, t: float, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """One classical RK4 step from time ``t`` of q̇ = rate(t, q, v)[0], v̇ = rate(t, q, v)[1]."""
+    k1 = rate(t, q, v)
+    k2 = rate(t + dt / 2, q + dt / 2 * k1[0], v + dt / 2 * k1[1])
+    k3 = rate(t + dt / 2, q + dt / 2 * k2[0], v + dt / 2 * k2[1])
+    k4 = rate(t + dt, q + dt * k3[0], v + dt * k3[1])
     return (q + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]),
             v + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]))

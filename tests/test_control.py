@@ -11,6 +11,7 @@ import pinocchio as pin
 import pytest
 import scipy.integrate
 from conftest import any_v, in_limit_q
+from helpers import rk4_step_t
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -45,12 +46,7 @@ def rk4(plant: hybrid5dof.Robot, controller, reference: Callable[[float], Sample
     qs, vs = [q], [v]
     for k in range(steps):
         t = k * dt
-        k1 = f(t, q, v)
-        k2 = f(t + dt / 2, q + dt / 2 * k1[0], v + dt / 2 * k1[1])
-        k3 = f(t + dt / 2, q + dt / 2 * k2[0], v + dt / 2 * k2[1])
-        k4 = f(t + dt, q + dt * k3[0], v + dt * k3[1])
-        q = q + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        v = v + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        q, v = rk4_step_t(f, t, q, v, dt)
         qs.append(q)
         vs.append(v)
     return dt * np.arange(steps + 1), np.array(qs), np.array(vs)

@@ -8,6 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import any_q, any_v, in_limit_q
+from helpers import rk4_step_t
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -162,12 +163,7 @@ def test_lean_rk4_with_friction_and_disturbance_matches_a_hand_rk4(rough_robot):
     q, v = Q_START + 0.02, move.joint(0.0).qd
     for k in range(history.t.size - 1):
         t = k * dt
-        k1 = f(t, q, v)
-        k2 = f(t + dt / 2, q + dt / 2 * k1[0], v + dt / 2 * k1[1])
-        k3 = f(t + dt / 2, q + dt / 2 * k2[0], v + dt / 2 * k2[1])
-        k4 = f(t + dt, q + dt * k3[0], v + dt * k3[1])
-        q = q + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        v = v + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        q, v = rk4_step_t(f, t, q, v, dt)
     np.testing.assert_allclose(history.q[-1], q, rtol=0, atol=1e-11)
     np.testing.assert_allclose(history.qd[-1], v, rtol=0, atol=1e-10)
     assert np.max(np.abs(history.q[-1] - move.joint(0.2).q)) > 1e-6  # the disturbance left an error
