@@ -48,18 +48,13 @@ def _num(value: float) -> str:
     return repr(float(value))
 
 
-def _box_inertia(mass: float, size: tuple[float, float, float]) -> np.ndarray:
-    x, y, z = size
-    return mass / 12.0 * np.diag([y * y + z * z, x * x + z * z, x * x + y * y])
-
-
 def _inertial_rows(params: Params) -> str:
     bodies: list[tuple[str, float, np.ndarray, np.ndarray]] = []
     for index, name in enumerate(("carriage", "turntable", "ram", "wrist_4", "wrist_5"), start=1):
         mass, com, inertia = params.link(index)
         bodies.append((name, mass, com, inertia))
     for side in (1, 2):
-        bodies.append((f"nut_{side}", params.nut_mass, np.zeros(3), _box_inertia(params.nut_mass, params.block_size)))
+        bodies.append((f"nut_{side}", params.nut_mass, np.zeros(3), params.nut_inertia))
         bodies.append((f"block_{side}", params.block_mass, np.zeros(3), params.block_inertia))
     rows = []
     for name, mass, com, inertia in bodies:

@@ -56,6 +56,12 @@ def _scaled(values: Any, factor: float) -> Any:
     return float(values) * factor
 
 
+def _box_inertia(mass: float, size: tuple[float, ...]) -> NDArray[np.float64]:
+    """Inertia of a solid box of ``mass`` [kg] and edge lengths ``size`` [m] about its centre [kg·m²]."""
+    x, y, z = size
+    return mass / 12.0 * np.diag([y * y + z * z, x * x + z * z, x * x + y * y])
+
+
 def pseudo_inertia(mass: float, com: NDArray[np.float64], inertia_com: NDArray[np.float64]) -> NDArray[np.float64]:
     """4×4 pseudo-inertia ``[[Σ, h], [hᵀ, m]]`` of a body about its frame origin.
 
@@ -205,9 +211,15 @@ class Params:
     @property
     def block_inertia(self) -> NDArray[np.float64]:
         """Rotational inertia of one block about its centre (a solid box) [kg·m²], 3×3."""
-        x, y, z = self.block_size
-        m = self.block_mass / 12.0
-        return np.diag([m * (y * y + z * z), m * (x * x + z * z), m * (x * x + y * y)])
+        return _box_inertia(self.block_mass, self.block_size)
+
+    @property
+    def nut_inertia(self) -> NDArray[np.float64]:
+        """Rotational inertia of one nut about its centre [kg·m²], 3×3: a box of ``block_size``.
+
+        The nut only translates, so this never enters the dynamics; it makes the URDF body valid.
+        """
+        return _box_inertia(self.nut_mass, self.block_size)
 
     @property
     def total_moving_mass(self) -> float:
