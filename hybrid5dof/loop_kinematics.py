@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from ._checks import as_batch, as_finite_float, as_vector
 from .errors import JointLimitViolation, SingularConfiguration
-from .parallel import SINGULAR_PHI2
+from .parallel import SINGULAR_PHI2, equivalent_joints, nut_positions
 from .params import JOINT_NAMES, REFERENCE, Params
 
 __all__ = [
@@ -44,11 +44,9 @@ __all__ = [
     "actuator_rates",
     "actuator_velocity_bias",
     "actuator_velocity_map",
-    "actuators_to_serial",
     "check_not_singular",
     "check_serial_limits",
     "serial_efforts",
-    "serial_to_actuators",
     "serial_tree_motion",
     "serial_velocity_bias",
     "serial_velocity_map",
@@ -107,7 +105,7 @@ def check_serial_limits(q: Array, params: Params) -> None:
                 f"{JOINT_NAMES[j]} = {float(column[bad[0]])!r} {unit} (sample {bad[0]}) is outside its range "
                 f"[{lower[j]:.6g}, {upper[j]:.6g}] {unit}; pass check_limits=False to allow it"
             )
-    x1, x2 = serial_to_actuators(q[:, 0], q[:, 1], params)
+    x1, x2 = nut_positions(q[:, 0], q[:, 1], params.L3)
     _check_stroke(np.stack([x1, x2], axis=1), params)
 
 
@@ -153,22 +151,10 @@ def _check_stroke(x: Array, params: Params) -> None:
             )
 
 
-def serial_to_actuators(phi1: Any, phi2: Any, params: Params | None = None) -> tuple[Any, Any]:
-    """Nut positions from the equivalent joints: ``X_i = φ1 ∓ (L3/2) tan φ2`` [m] (no checks)."""
-    half = 0.5 * _params(params).L3
-    offset = half * np.tan(phi2)
-    return phi1 - offset, phi1 + offset
-
-
-def actuators_to_serial(x1: Any, x2: Any, params: Params | None = None) -> tuple[Any, Any]:
-    """Equivalent joints from the nut positions: ``φ1 = (X1+X2)/2``, ``φ2 = atan((X2−X1)/L3)``."""
-    return 0.5 * (x1 + x2), np.arctan((x2 - x1) / _params(params).L3)
-
-
 def _tree_from_serial(q: Array, params: Params) -> Array:
     """Vectorised core: serial (N, 5) → tree (N, 11), no checks."""
     phi1, phi2 = q[:, 0], q[:, 1]
-    x1, x2 = serial_to_actuators(phi1, phi2, params)
+    x1, x2 = nut_positions(phi1, phi2, params.L3)
     slide = 0.5 * params.L3 / np.cos(phi2)
     out = np.empty((q.shape[0], 11))
     out[:, _IDX["X1"]], out[:, _IDX["X2"]] = x1, x2
@@ -360,7 +346,7 @@ def actuator_configuration(
     values = [as_finite_float(x, name) for x, name in zip((x1, x2, phi3, phi4, phi5), ACTUATED_JOINTS, strict=True)]
     if check_limits:
         _check_stroke(np.array([[values[0], values[1]]]), p)
-    phi1, phi2 = actuators_to_serial(values[0], values[1], p)
+    phi1, phi2 = equivalent_joints(values[0], values[1], p.L3)
     q = np.array([phi1, phi2, *values[2:]], dtype=float)
     if check_limits:
         check_serial_limits(q[None, :], p)

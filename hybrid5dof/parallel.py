@@ -38,10 +38,12 @@ __all__ = [
     "actuator_velocities",
     "check_screw_strokes",
     "check_singularity",
+    "equivalent_joints",
     "from_actuators",
     "inverse_actuator_jacobian",
     "joint_efforts",
     "joint_velocities",
+    "nut_positions",
     "to_actuators",
 ]
 
@@ -146,6 +148,22 @@ def check_screw_strokes(X1: Any, X2: Any, params: Params | None = None) -> None:
             )
 
 
+def nut_positions(phi1: Any, phi2: Any, L3: float) -> tuple[Any, Any]:
+    """The loop closure's geometry, no checks: ``X1,2 = φ1 ∓ (L3/2) tan φ2`` [m] (hot paths).
+
+    Args:
+        phi1: turntable position [m]; phi2: turntable angle [rad]; L3: screw spacing [m].
+            Floats or broadcastable arrays, already checked by the caller.
+    """
+    offset = 0.5 * L3 * np.tan(phi2)
+    return phi1 - offset, phi1 + offset
+
+
+def equivalent_joints(X1: Any, X2: Any, L3: float) -> tuple[Any, Any]:
+    """Inverse of :func:`nut_positions`, no checks: ``φ1 = (X1+X2)/2``, ``φ2 = atan((X2−X1)/L3)``."""
+    return 0.5 * (X1 + X2), np.arctan((X2 - X1) / L3)
+
+
 def to_actuators(phi1: Any, phi2: Any, params: Params | None = None, *, check: bool = True) -> tuple[Any, Any]:
     """Nut positions from the equivalent joints: X1,2 = φ1 ∓ (L3/2) tan φ2.
 
@@ -166,8 +184,7 @@ def to_actuators(phi1: Any, phi2: Any, params: Params | None = None, *, check: b
     phi1 = _finite(phi1, "phi1")
     phi2 = check_singularity(phi2)
     _broadcast(phi1, "phi1", phi2.shape, "phi2")
-    half_offset = 0.5 * p.L3 * np.tan(phi2)
-    X1, X2 = phi1 - half_offset, phi1 + half_offset
+    X1, X2 = nut_positions(phi1, phi2, p.L3)
     if check:
         check_screw_strokes(X1, X2, p)
     return _out(X1), _out(X2)
@@ -193,9 +210,8 @@ def from_actuators(X1: Any, X2: Any, params: Params | None = None, *, check: boo
     _broadcast(X1, "X1", X2.shape, "X2")
     if check:
         check_screw_strokes(X1, X2, p)
-    phi1 = 0.5 * (X1 + X2)
-    phi2 = check_singularity(np.arctan((X2 - X1) / p.L3))
-    return _out(phi1), _out(phi2)
+    phi1, phi2 = equivalent_joints(X1, X2, p.L3)
+    return _out(phi1), _out(check_singularity(phi2))
 
 
 def actuator_jacobian(phi2: Any, params: Params | None = None) -> Any:
