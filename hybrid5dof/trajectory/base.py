@@ -13,8 +13,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._checks import as_finite_float, as_matrix
+from .._resolve import resolve_params
 from ..errors import InvalidInput
-from ..params import REFERENCE, Params
+from ..params import Params
 
 __all__ = ["CartesianTrajectory", "JointSample", "TaskSample", "Trajectory", "as_finite_array", "as_times"]
 
@@ -168,9 +169,7 @@ class CartesianTrajectory(Trajectory):
         super().__init__(name, duration, 5)
         self.psi = as_finite_float(psi, "psi")
         self.phi5 = as_finite_float(phi5, "phi5")
-        if params is not None and not isinstance(params, Params):
-            raise InvalidInput(f"params must be a hybrid5dof.Params, got {type(params).__name__}")
-        self.params = REFERENCE if params is None else params
+        self.params = resolve_params(params)
 
     def task(self, t: Any) -> TaskSample:
         """Tool-point position, velocity and acceleration in the base frame at ``t`` [s].
