@@ -263,12 +263,14 @@ class _Collector:
         self.found: list[Violation] = []
 
     def bounds(self, signal: Array, lower: float, upper: float, joint: str, number: int, kind: str,
-               revolute: bool) -> None:
+               revolute: bool, times: Array | None = None) -> None:
+        """Record ``signal`` passing ``lower``/``upper``; ``times`` (default all samples) are its sample times."""
+        times = self.times if times is None else times
         for limit, outside, worst in ((upper, signal > upper, np.max), (lower, signal < lower, np.min)):
             if math.isfinite(limit) and np.any(outside):
                 value = float(worst(signal))
                 self.found.append(Violation(joint, number, kind, value, float(limit),
-                                            float(self.times[np.argmax(outside)]), abs(value - limit), revolute))
+                                            float(times[np.argmax(outside)]), abs(value - limit), revolute))
 
 
 def _tool_acceleration(robot: Robot, trajectory: Trajectory, times: Array, q: Array, v: Array,
@@ -307,11 +309,8 @@ def _screws(robot: Robot, q: Array, v: Array, a: Array, tau: Array, closed_loop:
     else:
         forces = parallel.actuator_forces(q[ok, 1], tau[ok, :2], p)
     stroke = (float(p.screw_stroke[0]), float(p.screw_stroke[1]))
-    times = found.times
-    found.times = times[ok]
     for j in range(2):
-        found.bounds(X[:, j], stroke[0], stroke[1], f"X{j + 1}", j + 1, "stroke", False)
-    found.times = times
+        found.bounds(X[:, j], stroke[0], stroke[1], f"X{j + 1}", j + 1, "stroke", False, found.times[ok])
     return {"screw_min": X.min(axis=0), "screw_max": X.max(axis=0), "screw_stroke": stroke,
             "peak_screw_speed": np.abs(rates).max(axis=0), "peak_screw_force": np.abs(forces).max(axis=0),
             "screw_force_source": "closed_loop" if closed_loop is not None else "virtual_work"}
