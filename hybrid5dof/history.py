@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from .errors import InvalidInput
 
-__all__ = ["History", "joint_units"]
+__all__ = ["History", "effort_unit", "joint_units"]
 
 Array = NDArray[np.float64]
 
@@ -31,7 +31,8 @@ def joint_units(model: Any) -> list[str]:
     return ["m" if "P" in joint.shortname().replace("JointModel", "") else "rad" for joint in list(model.joints)[1:]]
 
 
-def _effort_unit(unit: str) -> str:
+def effort_unit(unit: str) -> str:
+    """Effort unit of a joint whose position unit is ``unit``: ``"N"`` for ``"m"``, else ``"N·m"``."""
     return "N" if unit == "m" else "N·m"
 
 
@@ -183,7 +184,7 @@ class History:
             scale, shown = 1e3, ("mm" if unit == "m" else "mrad")
             lines.append(
                 f"  {name:>6}: {rms * scale:10.4g} / {peak * scale:10.4g} {shown:4}  peak effort "
-                f"{tau:10.4g} {_effort_unit(unit)}"
+                f"{tau:10.4g} {effort_unit(unit)}"
             )
         if s["rms_tool_error_m"] is not None:
             lines.append(
@@ -203,7 +204,7 @@ class History:
         for prefix, values, suffix in groups:
             names += [f"{prefix}_{j} [{u}{suffix}]" for j, u in zip(self.joint_names, self.units, strict=True)]
             cols.append(values)
-        names += [f"tau_{j} [{_effort_unit(u)}]" for j, u in zip(self.joint_names, self.units, strict=True)]
+        names += [f"tau_{j} [{effort_unit(u)}]" for j, u in zip(self.joint_names, self.units, strict=True)]
         cols.append(self.tau)
         for prefix, values, suffix in (("q_ref", self.q_ref, ""), ("qd_ref", self.qd_ref, "/s"),
                                        ("qdd_ref", self.qdd_ref, "/s^2"), ("error", self.error, "")):

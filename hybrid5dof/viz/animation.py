@@ -20,6 +20,7 @@ import numpy as np
 from meshcat.animation import Animation
 
 from ..errors import InvalidInput, ViewerError
+from ..history import effort_unit, joint_units
 from ..robot import Robot
 from .overlay import Channel, overlay_html
 from .scene import RobotScene
@@ -82,11 +83,9 @@ def _effort_channels(robot: Robot, history: Any, idx: np.ndarray) -> list[Channe
     tau = getattr(history, "tau", None)
     if tau is not None:
         tau = np.asarray(tau, dtype=float)
-        names = robot.joint_names
-        for j in range(min(tau.shape[1], len(names))):
-            shortname = robot.model.joints[j + 1].shortname()
-            unit = "N" if "Prismatic" in shortname or shortname.startswith("JointModelP") else "N·m"
-            channels.append(Channel(f"τ{j + 1}", unit, tau[idx, j]))
+        units = joint_units(robot.model)
+        for j in range(min(tau.shape[1], len(robot.joint_names))):
+            channels.append(Channel(f"τ{j + 1}", effort_unit(units[j]), tau[idx, j]))
     forces = getattr(history, "screw_forces", None)
     if forces is not None:
         forces = np.asarray(forces, dtype=float)
