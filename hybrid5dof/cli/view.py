@@ -14,10 +14,9 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["TRAJECTORIES", "register", "run"]
+from .simulate import TRAJECTORIES, build_trajectory
 
-#: Trajectories of ``hybrid5dof.trajectory`` that ``--trajectory`` accepts.
-TRAJECTORIES = ("saddle", "lissajous")
+__all__ = ["TRAJECTORIES", "register", "run"]
 
 
 def _outside_limits(q: np.ndarray) -> str | None:
@@ -58,9 +57,7 @@ def run(args: argparse.Namespace) -> int:
             if note:
                 print(note, flush=True)
         else:
-            from .. import trajectory
-
-            path = getattr(trajectory, args.trajectory)()
+            path = build_trajectory(args.trajectory)
             t = path.times(1.0 / args.fps)
             viewer.play(t, path.joint(t).q, fps=args.fps)
             if hasattr(path, "task"):
