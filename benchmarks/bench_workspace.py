@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 import hybrid5dof
+from hybrid5dof.kinematics.forward import tool_point
 from hybrid5dof.robot import Robot
 from hybrid5dof.workspace import REPORT_GRID, grid_axes, sample_workspace, volume
 
@@ -38,8 +39,7 @@ def _full_grid_closed_form(chunk: int = 500_000) -> np.ndarray:
     for start in range(0, total, chunk):
         idx = np.unravel_index(np.arange(start, min(start + chunk, total)), REPORT_GRID)
         phi1, phi2, phi3 = axes[0][idx[0]], axes[1][idx[1]], axes[2][idx[2]]
-        points = np.column_stack([-p.L1 * np.sin(phi2), -phi1 - p.L1 * np.cos(phi2), -phi3 - p.L0])
-        out[start : start + len(phi1)] = points
+        out[start : start + len(phi1)] = np.column_stack(tool_point(phi1, phi2, phi3, p))
     return out
 
 

@@ -29,6 +29,7 @@ from ._resolve import resolve_params
 from .errors import InvalidInput, ModelError
 from .joint_grid import finite_limits, grid_axes, joint_samples, limits_arg, positive_int
 from .kinematics import inverse_position
+from .kinematics.forward import tool_point
 from .params import REFERENCE, Params
 from .robot import Robot
 
@@ -93,8 +94,7 @@ def _chunks(total: int, chunk: int, progress: bool, desc: str) -> Iterator[tuple
 
 
 def _closed_form_points(q: Array, params: Params) -> Array:
-    phi1, phi2, phi3 = q[:, 0], q[:, 1], q[:, 2]
-    return np.column_stack([-params.L1 * np.sin(phi2), -phi1 - params.L1 * np.cos(phi2), -phi3 - params.L0])
+    return np.column_stack(tool_point(q[:, 0], q[:, 1], q[:, 2], params))
 
 
 def _pinocchio_points(robot: Robot, q: Array) -> Array:

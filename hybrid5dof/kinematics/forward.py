@@ -11,9 +11,22 @@ from .._checks import as_batch
 from .._resolve import resolve_params
 from ..params import Params
 
-__all__ = ["forward"]
+__all__ = ["forward", "tool_point"]
 
 _R = np.sqrt(0.5)
+
+
+def tool_point(phi1: Any, phi2: Any, phi3: Any, params: Params) -> tuple[Any, Any, Any]:
+    """Tool point (x, y, z) [m] = (−L1 sin φ2, −φ1 − L1 cos φ2, −φ3 − L0) of SPEC §4, no checks.
+
+    Args:
+        phi1: φ1 [m]; phi2: φ2 [rad]; phi3: φ3 [m]: floats or broadcastable arrays, already checked.
+        params: parameter set; L0 and L1 are used.
+
+    Returns:
+        The three coordinates, each of the broadcast shape (φ4, φ5 turn the tool about this point).
+    """
+    return -params.L1 * np.sin(phi2), -phi1 - params.L1 * np.cos(phi2), -phi3 - params.L0
 
 
 def forward(q: Any, params: Params | None = None) -> NDArray[np.float64]:
@@ -45,8 +58,6 @@ def forward(q: Any, params: Params | None = None) -> NDArray[np.float64]:
     T[:, 2, 0] = -_R * s5
     T[:, 2, 1] = 0.5 * (1.0 - c5)
     T[:, 2, 2] = -0.5 * (1.0 + c5)
-    T[:, 0, 3] = -p.L1 * np.sin(phi2)
-    T[:, 1, 3] = -phi1 - p.L1 * np.cos(phi2)
-    T[:, 2, 3] = -phi3 - p.L0
+    T[:, 0, 3], T[:, 1, 3], T[:, 2, 3] = tool_point(phi1, phi2, phi3, p)
     T[:, 3, 3] = 1.0
     return T if batched else T[0]
