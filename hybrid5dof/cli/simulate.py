@@ -110,9 +110,8 @@ def export_html(history: Any, path: Path) -> Path:
         from ..viz import export_html as viz_export
     except ImportError as exc:
         raise InvalidInput(f"--html needs hybrid5dof.viz (its export_html could not be imported: {exc})") from exc
-    path.parent.mkdir(parents=True, exist_ok=True)
-    result = viz_export(history, path)
-    return Path(result) if result is not None else path
+    path.parent.mkdir(parents=True, exist_ok=True)  # an OSError here is reported as "cannot write the outputs"
+    return viz_export(history, path)
 
 
 #: Default integration step [s]; the joint PID's derivative filter (pole ≈ −11197 rad/s) needs less.
