@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 from ._checks import as_batch
 from ._resolve import resolve_params
 from .errors import InvalidInput
+from .kinematics.jacobian import TASK_ROWS
 from .parallel import check_singularity
 from .params import Params
 from .robot import Robot
@@ -48,8 +49,9 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-#: Row selections of the Jacobian accepted by ``part=``.
-JACOBIAN_PARTS = {"full": slice(0, 6), "linear": slice(0, 3), "angular": slice(3, 6)}
+#: Row selections of the Jacobian accepted by ``part=`` (the ``rows=`` of
+#: :func:`hybrid5dof.kinematics.joint_accelerations_from_task`).
+JACOBIAN_PARTS = TASK_ROWS
 
 #: Maps accepted by :func:`singularity_distance`.
 SINGULAR_MAPS = ("serial", "actuator")

@@ -13,7 +13,7 @@ from ..params import Params
 
 __all__ = ["forward", "tool_point"]
 
-_R = np.sqrt(0.5)
+_R = np.sqrt(0.5)  # cos 45° = sin 45°, the tilt of the φ5 axis (also used by jacobian.py)
 
 
 def tool_point(phi1: Any, phi2: Any, phi3: Any, params: Params) -> tuple[Any, Any, Any]:

@@ -21,7 +21,7 @@ from .._checks import as_batch, as_finite_float, as_vector
 from .._resolve import resolve_params
 from ..errors import InvalidInput, UnreachablePose
 from ..params import Params
-from .forward import forward
+from .forward import _R, forward
 
 if TYPE_CHECKING:  # pragma: no cover - typing only (robot.py imports Pinocchio)
     from ..robot import Robot
@@ -36,8 +36,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-
-_R = np.sqrt(0.5)
 
 #: Row selections accepted by ``rows=`` of :func:`joint_accelerations_from_task`.
 TASK_ROWS = {"full": slice(0, 6), "linear": slice(0, 3), "angular": slice(3, 6)}
