@@ -120,9 +120,7 @@ def solve(
         raise InvalidInput(f"max_iter must be a positive integer, got {max_iter!r}")
     max_iter = int(max_iter)
     q = robot.neutral() if q0 is None else robot.check_q(q0, "q0").copy()
-    lower, upper = np.array(model.lowerPositionLimit), np.array(model.upperPositionLimit)
-    if robot.params is not None:  # the hybrid robot: SPEC's limits, ±inf for φ4, φ5
-        lower, upper = robot.q_lower, robot.q_upper
+    lower, upper = robot.q_lower, robot.q_upper  # the hybrid robot: SPEC's limits, ±inf for φ4, φ5
     bounded_lower, bounded_upper = np.isfinite(lower), np.isfinite(upper)
 
     def clamp(x: Array) -> Array:
