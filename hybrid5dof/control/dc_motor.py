@@ -30,7 +30,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 from .._checks import as_finite_float
 from ..errors import InvalidInput
@@ -182,6 +181,8 @@ def closed_loop_poles(motor: DCMotor = REPORT_MOTOR, pid: PIDGains = REPORT_PID)
 
 def _step_propagator(A: Array, B: Array, h: float) -> tuple[Array, Array]:
     """Exact zero-order-hold map ``x⁺ = Φ x + Γ u`` over a step ``h`` (expm of the augmented matrix)."""
+    import scipy.linalg  # here, not at import: ``import hybrid5dof`` loads this module via simulate
+
     n, m = B.shape
     augmented = np.zeros((n + m, n + m))
     augmented[:n, :n] = A
