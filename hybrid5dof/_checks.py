@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 
 from .errors import InvalidInput
 
-__all__ = ["as_batch", "as_finite_float", "as_matrix", "as_vector"]
+__all__ = ["as_batch", "as_finite_float", "as_matrix", "as_vector", "positive_int"]
 
 
 def _as_float_array(value: Any, name: str) -> NDArray[np.float64]:
@@ -76,3 +76,10 @@ def as_matrix(value: Any, shape: tuple[int, ...], name: str) -> NDArray[np.float
         raise InvalidInput(f"{name} must have shape {shape}, got shape {array.shape}")
     _require_finite(array, name)
     return array
+
+
+def positive_int(value: Any, name: str) -> int:
+    """``value`` as a Python int ≥ 1 (numpy integers accepted, bool refused), else :class:`InvalidInput`."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise InvalidInput(f"{name} must be a positive integer, got {value!r}")
+    return int(value)

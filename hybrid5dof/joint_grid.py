@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._checks import positive_int
 from .errors import InvalidInput
 
 __all__ = ["finite_limits", "grid_axes", "joint_samples", "limits_arg", "positive_int"]
@@ -133,10 +134,3 @@ def joint_samples(lower: Any, upper: Any, *, samples: int, seed: int | None = No
     count = positive_int(samples, "samples")
     rng = np.random.default_rng(seed)
     return lo + (hi - lo) * rng.random((count, lo.shape[0]))
-
-
-def positive_int(value: Any, name: str) -> int:
-    """``value`` as a Python int ≥ 1 (numpy integers accepted, bool refused), else :class:`InvalidInput`."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise InvalidInput(f"{name} must be a positive integer, got {value!r}")
-    return int(value)

@@ -20,7 +20,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from ._checks import as_finite_float, as_vector
+from ._checks import as_finite_float, as_vector, positive_int
 from .errors import ConvergenceError, InvalidInput
 from .kinematics.inverse import check_rigid_transform
 from .robot import Robot
@@ -116,9 +116,7 @@ def solve(
     tol, damping = as_finite_float(tol, "tol"), as_finite_float(damping, "damping")
     if tol <= 0.0 or damping <= 0.0:
         raise InvalidInput(f"tol and damping must be > 0, got tol={tol!r}, damping={damping!r}")
-    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
-        raise InvalidInput(f"max_iter must be a positive integer, got {max_iter!r}")
-    max_iter = int(max_iter)
+    max_iter = positive_int(max_iter, "max_iter")
     q = robot.neutral() if q0 is None else robot.check_q(q0, "q0").copy()
     lower, upper = robot.q_lower, robot.q_upper  # the hybrid robot: SPEC's limits, ±inf for φ4, φ5
     bounded_lower, bounded_upper = np.isfinite(lower), np.isfinite(upper)

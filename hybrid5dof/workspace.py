@@ -24,10 +24,10 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from tqdm.auto import tqdm
 
-from ._checks import as_batch, as_finite_float
+from ._checks import as_batch, as_finite_float, positive_int
 from ._resolve import resolve_params
 from .errors import InvalidInput, ModelError
-from .joint_grid import finite_limits, grid_axes, joint_samples, limits_arg, positive_int
+from .joint_grid import finite_limits, grid_axes, joint_samples, limits_arg
 from .kinematics import inverse_position
 from .kinematics.forward import tool_point
 from .params import REFERENCE, Params
