@@ -49,9 +49,13 @@ def _at_least(ax: Any, span: float) -> None:
         ax.set_ylim(centre - 0.5 * span, centre + 0.5 * span)
 
 
+#: Position units of History joints, in panel order (prismatic first).
+_UNITS = ("m", "rad")
+
+
 def _groups(units: list[str]) -> list[tuple[str, list[int]]]:
     """Joints grouped by position unit, prismatic first: ``[("m", [0, 2]), ("rad", [1, 3, 4])]``."""
-    return [(unit, [j for j, u in enumerate(units) if u == unit]) for unit in ("m", "rad") if unit in units]
+    return [(unit, [j for j, u in enumerate(units) if u == unit]) for unit in _UNITS if unit in units]
 
 
 def _save(fig: Any, path: str | Path) -> Path:
@@ -65,6 +69,26 @@ def _save(fig: Any, path: str | Path) -> Path:
 def _title(history: Any) -> str:
     meta = history.metadata
     return f"{meta.get('trajectory', '')} — {meta.get('controller', '')}"
+
+
+def _joint_panels(history: Any, values: Any, panels: dict[str, tuple[float, str]], extra_row: bool,
+                  title: str) -> tuple[Any, Any]:
+    """One panel per position unit (prismatic first) of ``values`` (N, nv), plus an empty last row if asked.
+
+    ``panels[unit]`` is the display scale and the y-label of the joints with that unit (``"m"``, ``"rad"``).
+    """
+    groups = _groups(history.units)
+    rows = len(groups) + extra_row
+    fig, axes = _pyplot().subplots(rows, 1, figsize=(8, 2.8 * rows + 0.4), sharex=True, squeeze=False)
+    for ax, (unit, joints) in zip(axes[:, 0], groups, strict=False):
+        scale, label = panels[unit]
+        for j in joints:
+            ax.plot(history.t, scale * values[:, j], lw=1.0, label=history.joint_names[j])
+        ax.set_ylabel(label)
+        ax.legend(loc="best", fontsize=8, ncol=3)
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_title(title)
+    return fig, axes
 
 
 def plot_joint_tracking(history: Any, path: str | Path, *, limits: Any = None) -> Path:
@@ -105,20 +129,10 @@ def plot_joint_tracking(history: Any, path: str | Path, *, limits: Any = None) -
 
 def plot_tracking_errors(history: Any, path: str | Path) -> Path:
     """Joint errors ``q_ref − q`` (one panel in mm, one in deg) and, when known, the tool error norm."""
-    plt = _pyplot()
     tool = history.tool_error
-    groups = _groups(history.units)
-    rows = len(groups) + (tool is not None)
-    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.8 * rows + 0.4), sharex=True, squeeze=False)
-    error = history.error
-    for ax, (unit, joints) in zip(axes[:, 0], groups, strict=False):
-        scale, shown = _display([unit])[0]
-        for j in joints:
-            ax.plot(history.t, scale * error[:, j], lw=1.0, label=history.joint_names[j])
-        ax.set_ylabel(f"joint error [{shown}]")
-        ax.legend(loc="best", fontsize=8, ncol=3)
-        ax.grid(alpha=0.3)
-    axes[0, 0].set_title(f"{_title(history)}: tracking error (reference − actual)")
+    panels = {unit: (scale, f"joint error [{shown}]") for unit in _UNITS for scale, shown in _display([unit])}
+    fig, axes = _joint_panels(history, history.error, panels, tool is not None,
+                              f"{_title(history)}: tracking error (reference − actual)")
     if tool is not None:
         norm = 1e3 * np.linalg.norm(tool, axis=1)
         ax = axes[-1, 0]
@@ -135,17 +149,9 @@ def plot_tracking_errors(history: Any, path: str | Path) -> Path:
 
 def plot_efforts(history: Any, path: str | Path) -> Path:
     """Joint forces [N] and torques [N·m] in separate panels and, for the hybrid robot, the screw forces."""
-    plt = _pyplot()
-    groups = _groups(history.units)
-    rows = len(groups) + (history.F is not None)
-    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.8 * rows + 0.4), sharex=True, squeeze=False)
-    for ax, (unit, joints) in zip(axes[:, 0], groups, strict=False):
-        for j in joints:
-            ax.plot(history.t, history.tau[:, j], lw=1.0, label=history.joint_names[j])
-        ax.set_ylabel("joint force [N]" if unit == "m" else "joint torque [N·m]")
-        ax.legend(loc="best", fontsize=8, ncol=3)
-        ax.grid(alpha=0.3)
-    axes[0, 0].set_title(f"{_title(history)}: commanded efforts")
+    panels = {"m": (1.0, "joint force [N]"), "rad": (1.0, "joint torque [N·m]")}
+    fig, axes = _joint_panels(history, history.tau, panels, history.F is not None,
+                              f"{_title(history)}: commanded efforts")
     if history.F is not None:
         ax = axes[-1, 0]
         ax.plot(history.t, history.F[:, 0], lw=1.0, label="F1 (screw S1)")
