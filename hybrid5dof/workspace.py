@@ -31,7 +31,7 @@ from .joint_grid import finite_limits, grid_axes, joint_samples, limits_arg
 from .kinematics import inverse_position
 from .kinematics.forward import tool_point
 from .params import REFERENCE, Params
-from .robot import Robot
+from .robot import Robot, load
 
 __all__ = [
     "METHODS",
@@ -151,7 +151,7 @@ def sample_workspace(
     if method == "closed_form" and params is None:
         raise ModelError("method='closed_form' needs the hybrid robot (robot.params is None for this model)")
     if method == "pinocchio" and robot_obj is None:
-        robot_obj = _load_hybrid(params)
+        robot_obj = load(params)
     nq = 5 if robot_obj is None else robot_obj.nq
     if robot_obj is not None and robot_obj.nq != robot_obj.nv:
         raise ModelError(
@@ -199,12 +199,6 @@ def _resolve(robot: Robot | Params | None) -> tuple[Robot | None, Params | None]
     if isinstance(robot, Robot):
         return robot, robot.params
     raise InvalidInput(f"robot must be a hybrid5dof.Robot, a hybrid5dof.Params or None, got {type(robot).__name__}")
-
-
-def _load_hybrid(params: Params | None) -> Robot:
-    from .robot import load
-
-    return load(params)
 
 
 def _as_points(points: Any) -> Array:
