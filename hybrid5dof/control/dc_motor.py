@@ -33,6 +33,7 @@ import numpy as np
 
 from .._checks import as_finite_float
 from ..errors import InvalidInput
+from .base import as_flag
 from .step_metrics import StepResponse
 
 __all__ = [
@@ -224,8 +225,7 @@ def pid_step_scenario(
         raise InvalidInput(f"motor must be a DCMotor, got {type(motor).__name__} {motor!r:.60}")
     if not isinstance(pid, PIDGains):
         raise InvalidInput(f"pid must be a PIDGains, got {type(pid).__name__} {pid!r:.60}")
-    if not isinstance(prefilter, bool | np.bool_):
-        raise InvalidInput(f"prefilter must be True or False, got {prefilter!r}")
+    prefilter = as_flag(prefilter, "prefilter")
     t_end = _positive(t_end, "t_end")
     t_load = as_finite_float(load_step_time, "load_step_time")
     if not 0.0 < t_load < t_end:
