@@ -23,11 +23,12 @@ from ..params import JOINT_NAMES, Params
 from .forward import forward
 from .orientation import nearest_reachable_rotation, orientation_angles
 
-__all__ = ["LIMIT_SLACK", "ApproximateIK", "check_rigid_transform", "describe_violation", "inverse"]
+__all__ = ["LIMIT_SLACK", "ApproximateIK", "check_rigid_transform", "describe_violation", "inverse", "snap_to_limits"]
 
 Array = NDArray[np.float64]
 
 _TWO_PI = 2.0 * math.pi
+# |px| may exceed L1 by rounding only (points computed by FK at |φ2| = 90°).
 _REACH_SLACK = 1e-12
 _PERIODIC = (3, 4)  # φ4, φ5: continuous joints, defined modulo 2π
 #: Joint values this close to a limit [m or rad] count as on it (round-off of FK/IK).
@@ -115,10 +116,24 @@ def describe_violation(joint: int, value: float, lower: float, upper: float) -> 
     )
 
 
-def _limit_violations(q: Array, lower: Array, upper: Array) -> list[str]:
-    """Describe each joint outside its range; values within rounding of a limit are put on it."""
+def snap_to_limits(q: Array, lower: Array, upper: Array) -> tuple[Array, NDArray[np.bool_]]:
+    """Put joint values within :data:`LIMIT_SLACK` of a limit on it (round-off of FK/IK).
+
+    Args:
+        q: joint values [m or rad], shape (5,) or (N, 5); NaN allowed.
+        lower, upper: joint limits, shape (5,).
+
+    Returns:
+        ``(q_snapped, near)``: a new array, and the mask of values within the limits widened
+        by :data:`LIMIT_SLACK` (NaN entries are False), same shape as ``q``.
+    """
     near = (q >= lower - LIMIT_SLACK) & (q <= upper + LIMIT_SLACK)
-    q[near] = np.clip(q[near], lower[near], upper[near])
+    return np.where(near, np.clip(q, lower, upper), q), near
+
+
+def _limit_violations(q: Array, lower: Array, upper: Array) -> list[str]:
+    """Describe each joint outside its range; values within rounding of a limit are put on it (in place)."""
+    q[:] = snap_to_limits(q, lower, upper)[0]
     messages = []
     for joint in range(5):
         if not lower[joint] <= q[joint] <= upper[joint]:

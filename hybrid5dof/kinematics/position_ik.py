@@ -8,7 +8,6 @@ lies beyond the parallel pair's singularity at |φ2| = 90°.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -18,16 +17,11 @@ from .._checks import as_batch
 from .._resolve import resolve_params
 from ..errors import InvalidInput, UnreachablePose
 from ..params import Params
-from .inverse import LIMIT_SLACK, describe_violation
+from .inverse import _PERIODIC, _REACH_SLACK, _TWO_PI, describe_violation, snap_to_limits
 
 __all__ = ["inverse_position"]
 
 Array = NDArray[np.float64]
-
-# |px| may exceed L1 by rounding only (points computed by FK at |φ2| = 90°).
-_REACH_SLACK = 1e-12
-_TWO_PI = 2.0 * math.pi
-_PERIODIC = (3, 4)  # φ4, φ5: revolute joints, any value modulo 2π gives the same pose
 
 
 def _shift_into_range(values: Array, lower: float, upper: float) -> Array:
@@ -107,11 +101,9 @@ def inverse_position(
     q[~solvable] = np.nan
     reachable = solvable.copy()
     if within_limits:
-        with np.errstate(invalid="ignore"):
-            # values within round-off of a limit are put on it (e.g. φ3 = 1.2 + 2e-16 from FK)
-            near = (q >= p.lower - LIMIT_SLACK) & (q <= p.upper + LIMIT_SLACK)
-            q = np.where(near, np.clip(q, p.lower, p.upper), q)
-            reachable &= np.all(near, axis=1)
+        # values within round-off of a limit are put on it (e.g. φ3 = 1.2 + 2e-16 from FK)
+        q, near = snap_to_limits(q, p.lower, p.upper)
+        reachable &= np.all(near, axis=1)
     if strict and not np.all(reachable):
         _raise_first_failure(pts, q, solvable, p)
     if batched:
