@@ -58,10 +58,11 @@ def frame_indices(t: Any, fps: float, max_frames: int) -> tuple[np.ndarray, floa
     return nearest, (n - 1) / duration
 
 
-def animate(scene: RobotScene, qs: Any, fps: float, *, play: bool = True) -> Animation:
+def animate(scene: RobotScene, qs: Any, fps: float, *, play: bool = True, send: bool = True) -> Animation:
     """Send a meshcat animation of the configurations ``qs`` (n_frames, nq) at ``fps`` to the scene.
 
-    Parts that do not move are placed once instead of being keyed in every frame.
+    Parts that do not move are placed once instead of being keyed in every frame. With
+    ``send=False`` the animation is only returned, for the caller to add keyframes and send it.
     """
     qs = np.atleast_2d(np.asarray(qs, dtype=float))
     frames = [scene.placements(q) for q in qs]
@@ -73,7 +74,7 @@ def animate(scene: RobotScene, qs: Any, fps: float, *, play: bool = True) -> Ani
         with animation.at_frame(scene.viewer, k) as frame:
             for name in moving:
                 frame[name].set_transform(placements[name])
-    if moving:
+    if moving and send:
         scene.viewer.set_animation(animation, play=play, repetitions=1)
     return animation
 
@@ -185,7 +186,7 @@ def export_html(
         scene.add_path("reference", reference[::step], _REFERENCE_COLOUR)
         lower, upper = np.minimum(lower, reference.min(axis=0)), np.maximum(upper, reference.max(axis=0))
         scene.viewer["reference_point"].set_object(mg.Sphere(0.012), mg.MeshLambertMaterial(color=_REFERENCE_COLOUR))
-    animation = animate(scene, qs[idx], clip_fps)
+    animation = animate(scene, qs[idx], clip_fps, send=reference is None)  # else sent once with the marker
     if reference is not None:
         for k, i in enumerate(idx):
             marker = np.eye(4)
