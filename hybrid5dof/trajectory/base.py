@@ -17,7 +17,9 @@ from .._resolve import resolve_params
 from ..errors import InvalidInput
 from ..params import Params
 
-__all__ = ["CartesianTrajectory", "JointSample", "TaskSample", "Trajectory", "as_finite_array", "as_times"]
+__all__ = [
+    "CartesianTrajectory", "JointSample", "TaskSample", "Trajectory", "as_duration", "as_finite_array", "as_times",
+]
 
 Array = NDArray[np.float64]
 
@@ -68,6 +70,18 @@ def as_times(t: Any) -> tuple[Array, bool]:
     return times.reshape(-1), times.ndim == 1
 
 
+def as_duration(value: Any) -> float:
+    """``value`` as a finite duration ≥ 0 [s].
+
+    Raises:
+        InvalidInput: non-numeric, NaN/inf or negative.
+    """
+    duration = as_finite_float(value, "duration")
+    if duration < 0.0:
+        raise InvalidInput(f"duration must be ≥ 0 s, got {duration!r}")
+    return duration
+
+
 def as_finite_array(value: Any, name: str) -> Array:
     """``value`` as a finite float array of its own shape.
 
@@ -108,9 +122,7 @@ class Trajectory:
 
     def __init__(self, name: str, duration: float, nq: int) -> None:
         self.name = name
-        self.duration = as_finite_float(duration, "duration")
-        if self.duration < 0.0:
-            raise InvalidInput(f"duration must be ≥ 0 s, got {self.duration!r}")
+        self.duration = as_duration(duration)
         self.nq = int(nq)
 
     def joint(self, t: Any) -> JointSample:

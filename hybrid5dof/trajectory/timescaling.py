@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 
 from .._checks import as_finite_float
 from ..errors import InvalidInput
+from .base import as_duration
 
 __all__ = ["MIN_DURATION", "PROFILES", "TimeScaling", "named_scaling", "polynomial_scaling", "trapezoidal_scaling"]
 
@@ -41,9 +42,7 @@ class TimeScaling:
 
     def __init__(self, name: str, duration: float) -> None:
         self.name = name
-        self.duration = as_finite_float(duration, "duration")
-        if self.duration < 0.0:
-            raise InvalidInput(f"duration must be ≥ 0 s, got {self.duration!r}")
+        self.duration = as_duration(duration)
 
     def __call__(self, times: Array) -> tuple[Array, Array, Array]:
         """s, ṡ [1/s], s̈ [1/s²] at ``times`` (N,) [s], holding the end values outside [0, T]."""
