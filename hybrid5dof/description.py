@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._resolve import resolve_params
 from .errors import ModelError
 from .params import REFERENCE, Params
 
@@ -65,7 +66,7 @@ def _inertial_rows(params: Params) -> str:
 
 def xacro_arguments(params: Params | None = None) -> dict[str, str]:
     """The xacro arguments (all strings) that render ``params`` into a URDF."""
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     lower = [v if math.isfinite(v) else -UNLIMITED_URDF_BOUND for v in p.q_lower]
     upper = [v if math.isfinite(v) else UNLIMITED_URDF_BOUND for v in p.q_upper]
     phi2_max = max(abs(p.q_lower[1]), abs(p.q_upper[1]))

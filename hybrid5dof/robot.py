@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from . import description
 from ._checks import as_vector
+from ._resolve import resolve_params
 from .dynamics import (
     JointFriction,
     check_finite_output,
@@ -315,7 +316,7 @@ def build_full_model(params: Params | None = None) -> tuple[pin.Model, pin.Geome
     Returns:
         (model, visual_model, collision_model, urdf_text).
     """
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     urdf = description.URDF_PATH.read_text() if p == REFERENCE else description.render_urdf(p)
     try:
         model = pin.buildModelFromXML(urdf)
@@ -336,9 +337,7 @@ def load(params: Params | None = None) -> Robot:
     Returns:
         A :class:`Robot` with nq = nv = 5, joints ``phi1..phi5`` and tool frame ``"tool"``.
     """
-    p = REFERENCE if params is None else params
-    if not isinstance(p, Params):
-        raise InvalidInput(f"params must be a hybrid5dof.Params, got {type(p).__name__}")
+    p = resolve_params(params)
     for link_index in range(1, 6):  # again here: a frozen dataclass can still be mutated behind its back
         check_inertia(f"link {link_index}", *p.link(link_index))
     full, visual, collision, _ = build_full_model(p)

@@ -16,8 +16,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._checks import as_batch
+from .._resolve import resolve_params
 from ..errors import ModelError
-from ..params import REFERENCE, Params
+from ..params import Params
 
 __all__ = [
     "CONVENTIONS",
@@ -149,7 +150,7 @@ def hybrid_dh_table(params: Params | None = None) -> list[DHLink]:
 
     Rows 1..5 are the joints φ1..φ5, row 6 the fixed tool frame (SPEC §2).
     """
-    p = REFERENCE if params is None else params
+    p = resolve_params(params)
     quarter = np.pi / 4
     geometry: list[tuple[float, float, float, float, JointType, str]] = [
         (np.pi / 2, 0.0, 0.0, 0.0, "prismatic", "phi1"),
