@@ -13,6 +13,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from .closed_loop import load_closed_loop, screw_forces
 from .errors import InvalidInput
 
 __all__ = ["ClosedLoopPlant", "Disturbance", "SerialPlant"]
@@ -86,15 +87,9 @@ class ClosedLoopPlant(SerialPlant):
 
     def __init__(self, robot: Any, disturbance: Disturbance | None) -> None:
         super().__init__(robot, disturbance)
-        try:
-            from .closed_loop import load_closed_loop
-            from .parallel import actuator_forces
-        except ImportError as exc:  # pragma: no cover - depends on the installed modules
-            raise InvalidInput(f"closed_loop=True needs hybrid5dof.closed_loop and .parallel ({exc})") from exc
         if robot.params is None:
             raise InvalidInput("closed_loop=True needs the hybrid robot (a plant with .params)")
         self.loop = load_closed_loop(robot.params)
-        self.actuator_forces = actuator_forces
         self.params = robot.params
         self.nt = int(self.loop.model.nv)
         self.size = 2 * self.nt
@@ -118,8 +113,7 @@ class ClosedLoopPlant(SerialPlant):
         q_tree, v_tree = y[:nt], y[nt:]
         q, v = self.measure(y)
         effort = self.applied_effort(t, q, v, tau)
-        f1, f2 = self.actuator_forces(q[1], effort[:2], self.params)
-        self.efforts[0], self.efforts[1] = float(f1), float(f2)
+        self.efforts[0], self.efforts[1] = screw_forces(float(q[1]), float(effort[0]), float(effort[1]), self.params.L3)
         self.efforts[2:] = effort[2:]
         out[:nt] = v_tree
         out[nt:] = self.loop.forward_dynamics(q_tree, v_tree, self.efforts, check_limits=False)
