@@ -104,8 +104,7 @@ class ClosedLoopPlant(SerialPlant):
 
     def measure(self, y: Array) -> tuple[Array, Array]:
         """Serial ``(q, v)`` from the tree state."""
-        q, v = self.loop.to_serial(y[: self.nt], y[self.nt :])
-        return np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+        return self.loop.to_serial(y[: self.nt], y[self.nt :])
 
     def rate(self, t: float, y: Array, tau: Array, out: Array) -> Array:
         """Write d(y_tree)/dt into ``out``; returns the serial acceleration."""
@@ -116,6 +115,7 @@ class ClosedLoopPlant(SerialPlant):
         self.efforts[0], self.efforts[1] = screw_forces(float(q[1]), float(effort[0]), float(effort[1]), self.params.L3)
         self.efforts[2:] = effort[2:]
         out[:nt] = v_tree
-        out[nt:] = self.loop.forward_dynamics(q_tree, v_tree, self.efforts, check_limits=False)
-        # the serial coordinates are tree coordinates, so the velocity map sends a_tree to q̈
-        return np.asarray(self.loop.to_serial(q_tree, out[nt:])[1], dtype=float)
+        a_tree = self.loop.forward_dynamics(q_tree, v_tree, self.efforts, check_limits=False)
+        out[nt:] = a_tree
+        # the serial coordinates φ1..φ5 are the tree's last five (loop.to_serial), so q̈ = a_tree[6:]
+        return a_tree[6:]
