@@ -38,12 +38,6 @@ def _point(p: Array) -> str:
     return "(" + ", ".join(f"{c:.6g}" for c in p) + ") m"
 
 
-def _positions(points: Array, psi: float, phi5: float, params: Params) -> tuple[Array, NDArray[np.bool_]]:
-    """Joint positions (N, 5) for tool points (N, 3), in-limit φ2 branch, limits not applied."""
-    q, reachable = inverse_position(points, psi, phi5, params, within_limits=False)
-    return np.asarray(q, dtype=float).reshape(-1, 5), np.asarray(reachable, dtype=bool).reshape(-1)
-
-
 def joint_from_task(task: TaskSample, times: Array, psi: float, phi5: float, params: Params) -> JointSample:
     """Joint positions, velocities and accelerations along a tool-point motion.
 
@@ -71,10 +65,8 @@ def joint_from_task(task: TaskSample, times: Array, psi: float, phi5: float, par
             f"tool point {_point(p[i])} at t = {times[i]:.6g} s is out of reach: |px| = {abs(p[i, 0]):.6g} m "
             f"> L1 = {L1:g} m"
         )
-    q, reachable = _positions(p, psi, phi5, params)
-    if not np.all(reachable):
-        i = _first(~reachable)
-        raise UnreachablePose(f"tool point {_point(p[i])} at t = {times[i]:.6g} s is out of reach")
+    # every point has |px| ≤ L1 here, so each is solvable (limits are not applied)
+    q, _ = inverse_position(p, psi, phi5, params, within_limits=False)
     sin2, cos2 = np.sin(q[:, 1]), np.cos(q[:, 1])
     if np.any(cos2 < _SINGULAR_COS):
         i = _first(cos2 < _SINGULAR_COS)
