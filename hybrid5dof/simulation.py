@@ -118,15 +118,16 @@ def mass_perturbed(params: Params, error: float) -> Params:
 def _check_feasible(robot: Any, trajectory: Any, dt: float, q_ref: Array, t: Array) -> None:
     """Raise :class:`InfeasibleTrajectory` if the reference leaves the robot's joint limits.
 
-    The hybrid robot goes through :func:`hybrid5dof.feasibility.check`; then (and for any other
-    robot) the whole trajectory (every ``dt`` over ``[0, duration]``) and the simulated window
-    are held against ``robot.q_lower`` / ``q_upper``.
+    The hybrid robot goes through :func:`hybrid5dof.feasibility.check`, which already holds the
+    whole trajectory (every ``dt`` over ``[0, duration]``) against the joint limits; for any other
+    robot that sampling is done here. Then the simulated window is held against
+    ``robot.q_lower`` / ``q_upper``.
     """
     if getattr(robot, "params", None) is not None:
         from .feasibility import check
 
         check(robot, trajectory, dt=dt).raise_if_infeasible()
-    if hasattr(trajectory, "times"):
+    elif hasattr(trajectory, "times"):
         whole = np.asarray(trajectory.times(dt), dtype=float)
         t = np.concatenate([whole, t])
         q_ref = np.vstack([np.asarray(trajectory.joint(whole).q, dtype=float), q_ref])
