@@ -69,12 +69,13 @@ class _Polynomial(TimeScaling):
                 f"a {name} time scaling needs duration > 0 s (at least {MIN_DURATION:g} s), got {self.duration!r}"
             )
         self.coefficients = np.polynomial.Polynomial(_POLYNOMIALS[name])
+        self._rates = (self.coefficients.deriv(1), self.coefficients.deriv(2))
 
     def _inside(self, t: Array) -> tuple[Array, Array, Array]:
         T = self.duration
         tau = t / T
-        c = self.coefficients
-        return c(tau), c.deriv(1)(tau) / T, c.deriv(2)(tau) / T**2
+        first, second = self._rates
+        return self.coefficients(tau), first(tau) / T, second(tau) / T**2
 
 
 class _Trapezoid(TimeScaling):
