@@ -17,7 +17,6 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from . import description
-from ._checks import as_vector
 from ._resolve import resolve_params
 from .dynamics import (
     JointFriction,
@@ -137,11 +136,11 @@ class Robot:
     # -- input checks -------------------------------------------------------------------
     def check_q(self, q: Any, name: str = "q") -> Array:
         """Return ``q`` as a finite array of shape (nq,) or raise :class:`InvalidInput`."""
-        return as_vector(q, self.nq, name)
+        return fast_vector(q, self._q_shape, name)
 
     def check_v(self, v: Any, name: str = "v") -> Array:
         """Return ``v`` as a finite array of shape (nv,) or raise :class:`InvalidInput`."""
-        return as_vector(v, self.nv, name)
+        return fast_vector(v, self._v_shape, name)
 
     def frame_id(self, frame: str) -> int:
         """Index of frame ``frame``; unknown names raise :class:`InvalidInput` listing the valid ones."""
