@@ -8,11 +8,15 @@ Run: ``.venv/bin/python benchmarks/bench_closed_loop.py`` (takes ~10 s).
 
 from __future__ import annotations
 
-import timeit
+import sys
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import best_of
 
 import hybrid5dof
 from hybrid5dof.closed_loop import ClosedLoopRobot, load_closed_loop
@@ -22,7 +26,7 @@ __all__ = ["main"]
 
 
 def _best_us(statement: Callable[[], object], number: int = 2000, repeat: int = 5) -> float:
-    return min(timeit.repeat(statement, number=number, repeat=repeat)) / number * 1e6
+    return best_of(statement, repeat=repeat, number=number) * 1e6
 
 
 def _figures(loop: ClosedLoopRobot, serial: hybrid5dof.Robot) -> dict[str, float]:

@@ -10,21 +10,21 @@ bare Python loop over ``pin.rnea``. Runs in a few seconds; figures are from one 
 
 from __future__ import annotations
 
+import sys
 import time
 import timeit
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import best_of
 
 import hybrid5dof
 from hybrid5dof import dynamics
 
 __all__ = ["main"]
-
-
-def _per_call(function, number: int = 20000) -> float:
-    """Best-of-5 seconds per call."""
-    return min(timeit.repeat(function, number=number, repeat=5)) / number
 
 
 def _paired(toolkit, raw, number: int = 10000, rounds: int = 9) -> tuple[float, float]:
@@ -58,7 +58,7 @@ def main() -> None:
         print(f"{name:<20}{t_toolkit * 1e6:>14.3f}{t_raw * 1e6:>14.3f}{t_toolkit / t_raw:>8.2f}")
 
     lossy = hybrid5dof.load(hybrid5dof.REFERENCE.replace(viscous_friction=(1.0,) * 5, coulomb_friction=(1.0,) * 5))
-    t_lossy = _per_call(lambda: lossy.inverse_dynamics(q, v, a))
+    t_lossy = best_of(lambda: lossy.inverse_dynamics(q, v, a), number=20000)
     print(f"{'inverse_dyn+friction':<20}{t_lossy * 1e6:>14.3f}")
 
     n = 100_000
