@@ -171,13 +171,10 @@ class Robot:
                 with Pinocchio's meanings.
             frame: frame name; the tool frame when ``None``.
         """
-        if reference not in REFERENCE_FRAMES:
-            raise InvalidInput(f"reference must be one of {sorted(REFERENCE_FRAMES)}, got {reference!r}")
-        frame_index = self.tool_frame_id if frame is None else self.frame_id(frame)
-        q = self.check_q(q)
-        pin.computeJointJacobians(self.model, self.data, q)
-        pin.updateFramePlacements(self.model, self.data)
-        return np.array(pin.getFrameJacobian(self.model, self.data, frame_index, REFERENCE_FRAMES[reference]))
+        frame_index, pin_reference = self._jacobian_frame(reference, frame)
+        pin.computeJointJacobians(self.model, self.data, self.check_q(q))
+        # getFrameJacobian places the frame itself (data.oMf[frame_index]); no updateFramePlacements
+        return np.array(pin.getFrameJacobian(self.model, self.data, frame_index, pin_reference))
 
     def jacobian_derivative(
         self, q: Any, v: Any, reference: str = "local_world_aligned", frame: str | None = None
@@ -194,15 +191,15 @@ class Robot:
             reference: ``"local_world_aligned"``, ``"local"`` or ``"world"``.
             frame: frame name; the tool frame when ``None``.
         """
+        frame_index, pin_reference = self._jacobian_frame(reference, frame)
+        pin.computeJointJacobiansTimeVariation(self.model, self.data, self.check_q(q), self.check_v(v))
+        return np.array(pin.getFrameJacobianTimeVariation(self.model, self.data, frame_index, pin_reference))
+
+    def _jacobian_frame(self, reference: str, frame: str | None) -> tuple[int, pin.ReferenceFrame]:
+        """Frame index (the tool's when ``frame`` is ``None``) and Pinocchio frame of ``reference``."""
         if reference not in REFERENCE_FRAMES:
             raise InvalidInput(f"reference must be one of {sorted(REFERENCE_FRAMES)}, got {reference!r}")
-        frame_index = self.tool_frame_id if frame is None else self.frame_id(frame)
-        q, v = self.check_q(q), self.check_v(v)
-        pin.computeJointJacobiansTimeVariation(self.model, self.data, q, v)
-        pin.updateFramePlacements(self.model, self.data)
-        return np.array(
-            pin.getFrameJacobianTimeVariation(self.model, self.data, frame_index, REFERENCE_FRAMES[reference])
-        )
+        return (self.tool_frame_id if frame is None else self.frame_id(frame)), REFERENCE_FRAMES[reference]
 
     # -- dynamics (the core set; batched forms live in hybrid5dof.dynamics) --------------
     # Inputs go through dynamics.fast_vector: a float64 ndarray of the right shape costs one
