@@ -177,7 +177,7 @@ def export_html(
         if poses is not None
         else np.array([scene.tool_pose(q)[:3, 3] for q in qs[::step]])
     )
-    lower, upper = scene.bounds(qs[idx[:: max(1, len(idx) // 12)]])
+    lower, upper = scene.motion_bounds(qs[idx])
     if len(actual) >= 2:
         scene.add_path("actual", actual, _ACTUAL_COLOUR)
     reference = getattr(history, "tool_ref", None)

@@ -172,7 +172,7 @@ class LiveViewer:
 
     def _frame(self, qs: np.ndarray) -> None:
         if not self._framed:
-            self._guard(self.scene.frame_camera, *self.scene.bounds(qs[:: max(1, len(qs) // 12)]))
+            self._guard(self.scene.frame_camera, *self.scene.motion_bounds(qs))
             self._framed = True
 
     def show(self, q: Any) -> None:

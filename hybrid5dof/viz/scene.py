@@ -153,6 +153,11 @@ class RobotScene:
         points = np.vstack(corners)
         return points.min(axis=0), points.max(axis=0)
 
+    def motion_bounds(self, qs: Any, samples: int = 12) -> tuple[Array, Array]:
+        """:meth:`bounds` over about ``samples`` evenly spaced configurations of ``qs`` (N, nq): the box to frame."""
+        qs = np.atleast_2d(np.asarray(qs, dtype=float))
+        return self.bounds(qs[:: max(1, len(qs) // samples)])
+
     # -- scene dressing ---------------------------------------------------------------------
     def _add_triad(self, name: str, length: float) -> None:
         """Three thin bars (x red, y green, z blue): 1-pixel WebGL lines are too faint."""
