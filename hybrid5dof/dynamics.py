@@ -54,6 +54,7 @@ __all__ = [
     "nonlinear_effects_batch",
     "potential_energy_batch",
     "singular_pivot",
+    "spread_configurations",
 ]
 
 Array = NDArray[np.float64]
@@ -195,16 +196,23 @@ def check_model_inertias(model: pin.Model) -> None:
         check_inertia(name, float(inertia.mass), np.array(inertia.lever), np.array(inertia.inertia))
 
 
+def spread_configurations(lower: Array, upper: Array) -> list[Array]:
+    """Three fixed configurations spread over the joint ranges ``[lower, upper]``, each shape (n,).
+
+    An infinite bound (an unlimited joint) counts as ±π. Used to probe a model's mass matrix.
+    """
+    low = np.where(np.isfinite(lower), lower, -math.pi)
+    high = np.where(np.isfinite(upper), upper, math.pi)
+    pattern = np.array([0.29, 0.71, 0.43, 0.87, 0.13, 0.61, 0.37])
+    return [low + np.resize(np.roll(pattern, k), low.size) * (high - low) for k in range(3)]
+
+
 def _probe_configurations(robot: Robot) -> list[Array]:
-    """A few fixed configurations spread over the joint ranges (±π where a joint is unlimited)."""
+    """Neutral and, for nq = nv, :func:`spread_configurations` over the robot's joint ranges."""
     neutral = robot.neutral()
     if robot.nq != robot.nv:
         return [neutral]
-    lower = np.where(np.isfinite(robot.q_lower), robot.q_lower, -math.pi)
-    upper = np.where(np.isfinite(robot.q_upper), robot.q_upper, math.pi)
-    pattern = np.array([0.29, 0.71, 0.43, 0.87, 0.13, 0.61, 0.37])
-    fractions = [np.resize(np.roll(pattern, k), robot.nq) for k in range(3)]
-    return [neutral] + [lower + f * (upper - lower) for f in fractions]
+    return [neutral] + spread_configurations(robot.q_lower, robot.q_upper)
 
 
 def check_mass_matrix(robot: Robot, configurations: list[Array] | None = None) -> None:

@@ -7,7 +7,6 @@ machine model (nuts, blocks and sliders included).
 
 from __future__ import annotations
 
-import math
 from functools import cached_property
 from typing import Any
 
@@ -15,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from .dynamics import JointFriction, fast_pair, fast_triple, fast_vector, singular_pivot
+from .dynamics import JointFriction, fast_pair, fast_triple, fast_vector, singular_pivot, spread_configurations
 from .errors import InvalidParameters, SingularConfiguration
 from .loop_dynamics import LoopModel
 from .loop_kinematics import (
@@ -163,16 +162,14 @@ class SerialLoopDynamics:
 def check_serial_mass_matrix(view: SerialLoopDynamics) -> None:
     """Raise :class:`InvalidParameters` naming the joint if the machine's ``M(q) = Gᵀ M_tree G`` is singular.
 
-    Checked at four in-limit configurations (0 clipped into the limits, and three points spread
-    over the ranges; ±π for the unlimited φ4, φ5). The tree's regularising inertia hides a
-    serial joint that moves no inertia (e.g. a massless link 5 without rotor inertia): the
-    constrained solver would then return an arbitrary acceleration for it instead of failing.
+    Checked at four in-limit configurations (0 clipped into the limits, and the three points of
+    :func:`~hybrid5dof.dynamics.spread_configurations`; ±π for the unlimited φ4, φ5). The tree's
+    regularising inertia hides a serial joint that moves no inertia (e.g. a massless link 5
+    without rotor inertia): the constrained solver would then return an arbitrary acceleration
+    for it instead of failing.
     """
     lower, upper = view.params.lower, view.params.upper
-    low = np.where(np.isfinite(lower), lower, -math.pi)
-    high = np.where(np.isfinite(upper), upper, math.pi)
-    pattern = np.array([0.29, 0.71, 0.43, 0.87, 0.13])
-    probes = [np.clip(np.zeros(5), low, high)] + [low + np.roll(pattern, k) * (high - low) for k in range(3)]
+    probes = [np.clip(np.zeros(5), lower, upper)] + spread_configurations(lower, upper)
     for q in probes:
         failure = singular_pivot(view.mass_matrix(q))
         if failure is not None:
