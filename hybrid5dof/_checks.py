@@ -9,10 +9,11 @@ from numpy.typing import NDArray
 
 from .errors import InvalidInput
 
-__all__ = ["as_batch", "as_finite_float", "as_matrix", "as_vector", "positive_int"]
+__all__ = ["as_batch", "as_finite_float", "as_float_array", "as_matrix", "as_vector", "positive_int"]
 
 
-def _as_float_array(value: Any, name: str) -> NDArray[np.float64]:
+def as_float_array(value: Any, name: str) -> NDArray[np.float64]:
+    """``value`` as a float array of its own shape (NaN and inf kept), else :class:`InvalidInput` naming ``name``."""
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -31,7 +32,7 @@ def _require_finite(array: NDArray[np.float64], name: str) -> None:
 
 def as_finite_float(value: Any, name: str) -> float:
     """Return ``value`` as a finite Python float or raise :class:`InvalidInput`."""
-    array = _as_float_array(value, name)
+    array = as_float_array(value, name)
     if array.shape != ():
         raise InvalidInput(f"{name} must be a scalar, got shape {array.shape}")
     _require_finite(array.reshape(1), name)
@@ -44,7 +45,7 @@ def as_vector(value: Any, size: int, name: str = "q") -> NDArray[np.float64]:
     Raises:
         InvalidInput: wrong shape, non-numeric entries, NaN or inf.
     """
-    array = _as_float_array(value, name)
+    array = as_float_array(value, name)
     if array.shape != (size,):
         raise InvalidInput(f"{name} must have shape ({size},), got shape {array.shape}")
     _require_finite(array, name)
@@ -59,7 +60,7 @@ def as_batch(value: Any, size: int, name: str = "q") -> tuple[NDArray[np.float64
     Raises:
         InvalidInput: wrong shape, non-numeric entries, NaN or inf.
     """
-    array = _as_float_array(value, name)
+    array = as_float_array(value, name)
     if array.ndim == 1 and array.shape == (size,):
         _require_finite(array, name)
         return array.reshape(1, size), False
@@ -71,7 +72,7 @@ def as_batch(value: Any, size: int, name: str = "q") -> tuple[NDArray[np.float64
 
 def as_matrix(value: Any, shape: tuple[int, ...], name: str) -> NDArray[np.float64]:
     """Return ``value`` as a finite float array of exactly ``shape``."""
-    array = _as_float_array(value, name)
+    array = as_float_array(value, name)
     if array.shape != shape:
         raise InvalidInput(f"{name} must have shape {shape}, got shape {array.shape}")
     _require_finite(array, name)

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._checks import positive_int
+from ._checks import as_float_array, positive_int
 from .errors import InvalidInput
 
 __all__ = ["finite_limits", "grid_axes", "joint_samples", "limits_arg", "positive_int"]
@@ -73,10 +73,7 @@ def limits_arg(value: Any, n: int, name: str) -> Array:
     Raises:
         InvalidInput: non-numeric, wrong shape or NaN; the message names ``name``.
     """
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"{name} must be numeric, got {value!r}") from exc
+    array = as_float_array(value, name)
     if array.shape != (n,) or np.any(np.isnan(array)):
         raise InvalidInput(f"{name} must have shape ({n},) without NaN (±inf = unlimited), got {value!r}")
     return array
@@ -84,10 +81,7 @@ def limits_arg(value: Any, n: int, name: str) -> Array:
 
 def _joint_count(lower: Any) -> int:
     """Number of joints implied by a lower-limit vector (checked in full by :func:`limits_arg`)."""
-    try:
-        return int(np.asarray(lower, dtype=float).reshape(-1).shape[0])
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"lower must be numeric, got {lower!r}") from exc
+    return int(as_float_array(lower, "lower").reshape(-1).shape[0])
 
 
 def grid_axes(lower: Any, upper: Any, grid: Any) -> list[Array]:

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_batch
+from .._checks import as_batch, as_float_array
 from .._resolve import resolve_params
 from ..errors import InvalidInput, UnreachablePose
 from ..params import Params
@@ -38,10 +38,7 @@ def _shift_into_range(values: Array, lower: float, upper: float) -> Array:
 
 
 def _per_point(value: Any, n: int, name: str) -> Array:
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"{name} must be numeric, got {value!r}") from exc
+    array = as_float_array(value, name)
     if array.ndim > 1 or (array.ndim == 1 and array.shape[0] != n):
         raise InvalidInput(f"{name} must be a scalar or have shape ({n},), got shape {array.shape}")
     if not np.all(np.isfinite(array)):
