@@ -10,9 +10,9 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["register", "solve_point"]
+from ..params import JOINT_NAMES
 
-_JOINTS = ("phi1", "phi2", "phi3", "phi4", "phi5")
+__all__ = ["register", "solve_point"]
 
 
 def solve_point(point: Any, psi: float = 0.0, phi5: float = 0.0, *, all_branches: bool = False) -> dict[str, Any]:
@@ -47,7 +47,7 @@ def solve_point(point: Any, psi: float = 0.0, phi5: float = 0.0, *, all_branches
     for q in inverse(T, p, within_limits=not all_branches):
         q = q + 0.0  # turns −0.0 (e.g. −asin(0)) into 0.0 for printing
         entry: dict[str, Any] = {"q": q.tolist()}
-        for i, name in enumerate(_JOINTS):
+        for i, name in enumerate(JOINT_NAMES):
             if i in (0, 2):
                 entry[f"{name}_m"] = float(q[i])
             else:
@@ -79,7 +79,7 @@ def _print_text(result: dict[str, Any], mm: bool) -> None:
     for k, entry in enumerate(result["solutions"], start=1):
         status = "within joint limits" if entry["within_limits"] else "OUTSIDE the joint limits"
         print(f"solution {k} ({status}):")
-        for name in _JOINTS:
+        for name in JOINT_NAMES:
             if f"{name}_m" in entry:
                 print(f"  {name} = {entry[f'{name}_m'] * scale:.6f} {unit}")
             else:
