@@ -1,4 +1,4 @@
-"""Test-side helpers written from SPEC, independent of the package code."""
+"""Test-side helpers written from SPEC or from scratch, independent of the package code under test."""
 
 from __future__ import annotations
 
@@ -6,6 +6,9 @@ import math
 from collections.abc import Callable
 
 import numpy as np
+import pinocchio as pin
+
+import hybrid5dof
 
 Rate = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 TimeRate = Callable[[float, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
@@ -37,3 +40,13 @@ def rk4_step_t(rate: TimeRate, t: float, q: np.ndarray, v: np.ndarray, dt: float
     k4 = rate(t + dt, q + dt * k3[0], v + dt * k3[1])
     return (q + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]),
             v + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]))
+
+
+def one_joint_robot(rotor_inertia: float) -> hybrid5dof.Robot:
+    """A disc on a vertical revolute joint: no gravity torque, inertia 0.005 kg·m², rotor ``rotor_inertia``."""
+    model = pin.Model()
+    joint = model.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "j")
+    model.appendBodyToJoint(joint, pin.Inertia(1.0, np.zeros(3), np.diag([0.003, 0.003, 0.005])), pin.SE3.Identity())
+    model.addFrame(pin.Frame("tool", joint, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
+    model.armature = np.array([rotor_inertia])
+    return hybrid5dof.Robot(model, "tool")

@@ -7,11 +7,10 @@ from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
-import pinocchio as pin
 import pytest
 import scipy.integrate
 from conftest import any_v, in_limit_q
-from helpers import rk4_step_t
+from helpers import one_joint_robot, rk4_step_t
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -186,16 +185,6 @@ def test_pd_gravity_holds_the_reference_and_converges_to_it(robot) -> None:
 
 
 # -- independent-joint PID ------------------------------------------------------------------
-def one_joint_robot(rotor_inertia: float) -> hybrid5dof.Robot:
-    """A disc on a vertical revolute joint: no gravity torque, inertia 0.005 kg·m²."""
-    model = pin.Model()
-    joint = model.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "j")
-    model.appendBodyToJoint(joint, pin.Inertia(1.0, np.zeros(3), np.diag([0.003, 0.003, 0.005])), pin.SE3.Identity())
-    model.addFrame(pin.Frame("tool", joint, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
-    model.armature = np.array([rotor_inertia])
-    return hybrid5dof.Robot(model, "tool")
-
-
 def test_joint_pid_on_one_joint_reproduces_the_single_motor_loop() -> None:
     controller = IndependentJointPID(one_joint_robot(0.0), gear_ratio=1.0)
     plant = one_joint_robot(float(controller.armature[0]))

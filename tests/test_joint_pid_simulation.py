@@ -15,6 +15,7 @@ import pinocchio as pin
 import pytest
 import scipy.signal
 from conftest import in_limit_q
+from helpers import one_joint_robot
 from hypothesis import given, settings
 
 import hybrid5dof
@@ -167,11 +168,7 @@ def test_plant_for_adds_the_reflected_rotor_to_the_mass_matrix_and_friction(robo
 
 
 def test_plant_for_a_generic_robot_keeps_its_coulomb_friction():
-    model = pin.Model()
-    joint = model.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "j")
-    model.appendBodyToJoint(joint, pin.Inertia(1.0, np.zeros(3), np.diag([0.003, 0.003, 0.005])), pin.SE3.Identity())
-    model.addFrame(pin.Frame("tool", joint, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
-    disc = hybrid5dof.Robot(model, "tool")
+    disc = one_joint_robot(0.0)
     disc.friction = JointFriction(np.array([0.2]), np.array([0.3]))
     plant = IndependentJointPID(disc, gear_ratio=10.0).plant_for(disc)
     assert plant.params is None and disc.model.armature[0] == 0.0
