@@ -12,7 +12,7 @@ from typing import Any, NamedTuple, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_finite_float, as_matrix
+from .._checks import as_finite_float, as_float_array, as_matrix
 from .._resolve import resolve_params
 from ..errors import InvalidInput
 from ..params import Params
@@ -88,10 +88,7 @@ def as_finite_array(value: Any, name: str) -> Array:
     Raises:
         InvalidInput: non-numeric or ragged entries, NaN or inf; the message names ``name``.
     """
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"{name} must be numeric, got {value!r}") from exc
+    array = as_float_array(value, name)
     return as_matrix(array, array.shape, name)
 
 
