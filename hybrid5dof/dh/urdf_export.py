@@ -5,16 +5,16 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 import coal
-import numpy as np
 import pinocchio as pin
 
+from ..description import UNLIMITED_URDF_BOUND
 from ..errors import ModelError
 
 __all__ = ["to_urdf"]
 
 _AXES = {"RX": ("revolute", "1 0 0"), "RY": ("revolute", "0 1 0"), "RZ": ("revolute", "0 0 1"),
          "PX": ("prismatic", "1 0 0"), "PY": ("prismatic", "0 1 0"), "PZ": ("prismatic", "0 0 1")}
-_BIG = 1e9  # limits beyond this are "none"; URDF still needs numbers, so write ±2π / ±1e3
+_BIG = 1e9  # limits beyond this are "none"; URDF still needs numbers, so write ±2π (as description) / ±1e3
 
 
 def _f(x: float) -> str:
@@ -82,7 +82,7 @@ def to_urdf(model: pin.Model, visual_model: pin.GeometryModel | None = None, *, 
         _origin(node, model.jointPlacements[joint_id])
         ET.SubElement(node, "axis", xyz=axis)
         lo, hi = model.lowerPositionLimit[joint.idx_q], model.upperPositionLimit[joint.idx_q]
-        default = 2 * np.pi if urdf_type == "revolute" else 1e3
+        default = UNLIMITED_URDF_BOUND if urdf_type == "revolute" else 1e3
         ET.SubElement(node, "limit", lower=_f(lo if abs(lo) < _BIG else -default),
                       upper=_f(hi if abs(hi) < _BIG else default),
                       effort=_f(min(model.effortLimit[joint.idx_v], _BIG)),
