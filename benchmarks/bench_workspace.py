@@ -6,14 +6,13 @@ this one run; the target is the report grid (100×30×25×10×10) in ≤ 1 s for
 
 from __future__ import annotations
 
-import importlib.metadata
 import time
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
 import hybrid5dof
+from hybrid5dof.example_robots import load_example
 from hybrid5dof.kinematics.forward import tool_point
 from hybrid5dof.robot import Robot
 from hybrid5dof.workspace import REPORT_GRID, grid_axes, sample_workspace, volume
@@ -45,10 +44,7 @@ def _full_grid_closed_form(chunk: int = 500_000) -> np.ndarray:
 
 def _ur5() -> Robot:
     try:
-        robots = Path(str(importlib.metadata.distribution("example-robot-data").locate_file(
-            "cmeel.prefix/share/example-robot-data/robots")))
-        model = pin.buildModelFromUrdf(str(robots / "ur_description/urdf/ur5_robot.urdf"))
-        return Robot(model, "tool0", name="ur5")
+        return load_example("ur5", with_geometry=False)
     except Exception as exc:  # any failure falls back to Pinocchio's sample arm
         print(f"(ur5 unavailable: {exc}; using pin.buildSampleModelManipulator)")
         return Robot(pin.buildSampleModelManipulator(), "effector_body", name="sample manipulator")
