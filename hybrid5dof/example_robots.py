@@ -6,7 +6,6 @@ only from version 6: the URDFs and meshes are found through its installed files.
 
 from __future__ import annotations
 
-import importlib.metadata
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -54,6 +53,8 @@ def example_robots_dir() -> Path:
     Raises:
         ModelError: example-robot-data is not installed (it is the ``examples`` extra).
     """
+    import importlib.metadata  # ~17 ms (email, zipfile, csv): only when an example is loaded
+
     try:
         dist = importlib.metadata.distribution("example-robot-data")
     except importlib.metadata.PackageNotFoundError as exc:
