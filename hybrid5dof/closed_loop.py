@@ -19,7 +19,6 @@ marker frames ``loop_i_nut_side`` and ``loop_i_rod_side``. The motors drive
 
 from __future__ import annotations
 
-import math
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -38,10 +37,10 @@ from .loop_dynamics import (
     selection_matrix,
 )
 from .loop_serial import SerialLoopDynamics, check_serial_mass_matrix
-from .parallel import SINGULAR_PHI2, check_singularity
+from .parallel import screw_forces
 from .params import REFERENCE, Params
 
-__all__ = ["ClosedLoopRobot", "ClosureResidual", "ConstraintForces", "LoopState", "load_closed_loop", "screw_forces"]
+__all__ = ["ClosedLoopRobot", "ClosureResidual", "ConstraintForces", "LoopState", "load_closed_loop"]
 
 Array = NDArray[np.float64]
 _TREE_SHAPE, _SERIAL_SHAPE, _EFFORT_SHAPE = (11,), (5,), (5,)
@@ -329,22 +328,6 @@ class ClosedLoopRobot:
     def potential_energy(self, q_tree: Any) -> float:
         """Gravitational potential energy of the tree (J), zero at z0 = 0."""
         return float(pin.computePotentialEnergy(self.model, self.data, as_vector(q_tree, 11, "q_tree")))
-
-
-def screw_forces(phi2: float, tau1: float, tau2: float, L3: float) -> tuple[float, float]:
-    """Nut forces ``(F1, F2)`` [N] that deliver the serial efforts τ1 [N], τ2 [N·m] at φ2 [rad].
-
-    Virtual work, ``F = (∂X/∂φ)⁻ᵀ (τ1, τ2)``: ``F1,2 = τ1/2 ∓ τ2 cos²φ2 / L3`` (``L3`` [m]). The
-    scalar form of :func:`hybrid5dof.parallel.actuator_forces` for the hot paths (closed-loop
-    inverse dynamics, the closed-loop plant): finite floats in, no broadcasting.
-
-    Raises:
-        SingularConfiguration: ``|φ2| ≥ 89.9°`` (the message of :func:`~hybrid5dof.parallel.check_singularity`).
-    """
-    if not abs(phi2) < SINGULAR_PHI2:
-        check_singularity(phi2)
-    k = math.cos(phi2) ** 2 / L3
-    return 0.5 * tau1 - k * tau2, 0.5 * tau1 + k * tau2
 
 
 def _is_integer(value: Any) -> bool:

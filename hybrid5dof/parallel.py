@@ -44,6 +44,7 @@ __all__ = [
     "joint_efforts",
     "joint_velocities",
     "nut_positions",
+    "screw_forces",
     "to_actuators",
 ]
 
@@ -292,6 +293,22 @@ def actuator_forces(phi2: Any, tau12: Any, params: Params | None = None) -> Arra
         (F1, F2) [N] along the screws (positive along −y0, like X), shape (..., 2).
     """
     return _map_pairs(phi2, tau12, "tau12", lambda a: inverse_actuator_jacobian(a, params), transpose=True)
+
+
+def screw_forces(phi2: float, tau1: float, tau2: float, L3: float) -> tuple[float, float]:
+    """Nut forces ``(F1, F2)`` [N] that deliver the serial efforts τ1 [N], τ2 [N·m] at φ2 [rad].
+
+    Virtual work, ``F = (∂X/∂φ)⁻ᵀ (τ1, τ2)``: ``F1,2 = τ1/2 ∓ τ2 cos²φ2 / L3`` (``L3`` [m]). The
+    scalar form of :func:`actuator_forces` for the hot paths (closed-loop inverse dynamics,
+    the closed-loop plant): finite floats in, no broadcasting.
+
+    Raises:
+        SingularConfiguration: ``|φ2| ≥ 89.9°`` (the message of :func:`check_singularity`).
+    """
+    if not abs(phi2) < SINGULAR_PHI2:
+        check_singularity(phi2)
+    k = math.cos(phi2) ** 2 / L3
+    return 0.5 * tau1 - k * tau2, 0.5 * tau1 + k * tau2
 
 
 def joint_efforts(phi2: Any, F: Any, params: Params | None = None) -> Array:

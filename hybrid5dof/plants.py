@@ -13,8 +13,9 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from .closed_loop import load_closed_loop, screw_forces
+from .closed_loop import load_closed_loop
 from .errors import InvalidInput
+from .parallel import screw_forces
 
 __all__ = ["ClosedLoopPlant", "Disturbance", "SerialPlant"]
 
