@@ -31,9 +31,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._checks import as_batch, as_finite_float, as_vector
+from ._resolve import resolve_params
 from .errors import JointLimitViolation, SingularConfiguration
 from .parallel import SINGULAR_PHI2, equivalent_joints, nut_positions
-from .params import JOINT_NAMES, REFERENCE, Params
+from .params import JOINT_NAMES, Params
 
 __all__ = [
     "ACTUATED_INDEX",
@@ -68,10 +69,6 @@ PASSIVE_JOINTS = ("beta1", "s1", "beta2", "s2", "phi1", "phi2")
 _IDX = {name: i for i, name in enumerate(TREE_JOINTS)}
 #: Column of ``B`` (11×5) = the tree index of each actuated joint.
 ACTUATED_INDEX = tuple(_IDX[n] for n in ACTUATED_JOINTS)
-
-
-def _params(params: Params | None) -> Params:
-    return REFERENCE if params is None else params
 
 
 def check_serial_limits(q: Array, params: Params) -> None:
@@ -181,7 +178,7 @@ def tree_configuration(q_serial: Any, params: Params | None = None, *, check_lim
         JointLimitViolation: out of range (unless ``check_limits=False``).
         SingularConfiguration: ``|φ2| ≥ 89.9°`` (also with ``check_limits=False``).
     """
-    p = _params(params)
+    p = resolve_params(params)
     q, batched = as_batch(q_serial, 5, "q_serial")
     check_not_singular(q)
     if check_limits:
@@ -290,7 +287,7 @@ def tree_state(
         JointLimitViolation: out of range (unless ``check_limits=False``).
         SingularConfiguration: ``|φ2| ≥ 89.9°`` (also with ``check_limits=False``).
     """
-    p = _params(params)
+    p = resolve_params(params)
     q = as_vector(q, 5, "q")
     v = as_vector(v, 5, "v")
     a = as_vector(a, 5, "a")
@@ -342,7 +339,7 @@ def actuator_configuration(
     x1: Any, x2: Any, phi3: Any, phi4: Any, phi5: Any, params: Params | None = None, *, check_limits: bool = True
 ) -> Array:
     """Serial configuration ``[φ1..φ5]`` (5,) from the actuator positions (checked)."""
-    p = _params(params)
+    p = resolve_params(params)
     values = [as_finite_float(x, name) for x, name in zip((x1, x2, phi3, phi4, phi5), ACTUATED_JOINTS, strict=True)]
     if check_limits:
         _check_stroke(np.array([[values[0], values[1]]]), p)

@@ -101,10 +101,6 @@ def _out(array: Array) -> Any:
     return float(array) if array.ndim == 0 else array
 
 
-def _params(params: Params | None) -> Params:
-    return resolve_params(params)
-
-
 def check_singularity(phi2: Any) -> Array:
     """Return φ2 as a finite array, or raise if any entry is at or beyond the singularity.
 
@@ -135,7 +131,7 @@ def check_screw_strokes(X1: Any, X2: Any, params: Params | None = None) -> None:
         X1, X2: nut positions on screws S1, S2 along −y0 [m], broadcastable shapes.
         params: parameter set (reference when ``None``).
     """
-    lo, hi = _params(params).screw_stroke
+    lo, hi = resolve_params(params).screw_stroke
     for screw, name, value in (("S1", "X1", X1), ("S2", "X2", X2)):
         values = _finite(value, name)
         bad = (values < lo) | (values > hi)
@@ -181,7 +177,7 @@ def to_actuators(phi1: Any, phi2: Any, params: Params | None = None, *, check: b
         SingularConfiguration: |φ2| ≥ 89.9°.
         JointLimitViolation: a nut leaves its stroke (only with ``check``).
     """
-    p = _params(params)
+    p = resolve_params(params)
     phi1 = _finite(phi1, "phi1")
     phi2 = check_singularity(phi2)
     _broadcast(phi1, "phi1", phi2.shape, "phi2")
@@ -206,7 +202,7 @@ def from_actuators(X1: Any, X2: Any, params: Params | None = None, *, check: boo
         JointLimitViolation: a nut position is outside its stroke (only with ``check``).
         SingularConfiguration: |X2 − X1| so large that |φ2| ≥ 89.9°.
     """
-    p = _params(params)
+    p = resolve_params(params)
     X1, X2 = _finite(X1, "X1"), _finite(X2, "X2")
     _broadcast(X1, "X1", X2.shape, "X2")
     if check:
@@ -225,7 +221,7 @@ def actuator_jacobian(phi2: Any, params: Params | None = None) -> Any:
         Shape (2, 2) for a scalar, else S + (2, 2). Units: column 1 dimensionless,
         column 2 [m/rad].
     """
-    p = _params(params)
+    p = resolve_params(params)
     phi2 = check_singularity(phi2)
     slope = 0.5 * p.L3 / np.cos(phi2) ** 2
     J = np.empty((*phi2.shape, 2, 2))
@@ -244,7 +240,7 @@ def inverse_actuator_jacobian(phi2: Any, params: Params | None = None) -> Any:
     Returns:
         Shape (2, 2) for a scalar, else S + (2, 2). Row 2 in [rad/m].
     """
-    p = _params(params)
+    p = resolve_params(params)
     phi2 = check_singularity(phi2)
     gain = np.cos(phi2) ** 2 / p.L3
     Jinv = np.empty((*phi2.shape, 2, 2))
