@@ -8,6 +8,7 @@ render of the reference set (regenerate it with ``python -m hybrid5dof.descripti
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 
@@ -89,7 +90,16 @@ def xacro_arguments(params: Params | None = None) -> dict[str, str]:
 
 
 def render_urdf(params: Params | None = None) -> str:
-    """Render the xacro for ``params`` (reference set by default) into a URDF string."""
+    """Render the xacro for ``params`` (reference set by default) into a URDF string.
+
+    Renders are cached per parameter set (``Params`` is frozen and hashable): the serial
+    model, the closed-loop model and the viewer of one set share one ~25 ms render.
+    """
+    return _render(resolve_params(params))
+
+
+@functools.lru_cache(maxsize=16)
+def _render(params: Params) -> str:
     from xacrodoc import XacroDoc  # heavy import, only needed when rendering
 
     try:
