@@ -135,3 +135,13 @@ def test_bad_tables_are_refused():
         DHLink(0, 0, 0, 0, "revolute", 3)  # type: ignore[arg-type]
     with pytest.raises(ModelError, match=r"gravity must be a finite 3-vector in m/s²: gravity must have shape \(3,\)"):
         build_robot([DHLink(0, 0, 0, 0, "revolute", "j")], gravity=(0.0, -9.81))
+
+
+def test_unlimited_dh_joints_are_sampled_over_one_turn(dh_robot):
+    # φ4, φ5 have no limit: the model says ∓DBL_MAX, which workspace sampling reads as (−π, π]
+    from hybrid5dof.workspace import sample_workspace
+
+    assert dh_robot.model.upperPositionLimit[3] == np.finfo(float).max
+    cloud = sample_workspace(dh_robot, samples=2000, seed=1, method="pinocchio")
+    assert np.all(np.isfinite(cloud.points))
+    assert np.all(np.abs(cloud.points[:, 0]) <= 0.45 * math.sin(math.radians(53)) + 1e-12)

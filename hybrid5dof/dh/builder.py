@@ -16,6 +16,8 @@ from .table import CONVENTIONS, DHLink, dh_transform
 
 __all__ = ["build_model", "build_robot"]
 
+_NO_LIMIT = float(np.finfo(float).max)
+
 _COLOURS = ((0.85, 0.33, 0.10), (0.00, 0.45, 0.74), (0.47, 0.67, 0.19), (0.49, 0.18, 0.56), (0.93, 0.69, 0.13),
             (0.30, 0.75, 0.93), (0.64, 0.08, 0.18))
 
@@ -122,8 +124,9 @@ def build_model(
             after_joint = dh_transform("standard", link.alpha, link.a, 0.0, 0.0)
         add_rod(placement[:3, 3], row_name)
         joint_model = pin.JointModelRZ() if link.joint == "revolute" else pin.JointModelPZ()
-        lower = np.array([link.lower if np.isfinite(link.lower) else -1e10])
-        upper = np.array([link.upper if np.isfinite(link.upper) else 1e10])
+        # no limit: Pinocchio's own convention, ∓DBL_MAX (what joint sampling reads as "unlimited")
+        lower = np.array([link.lower if np.isfinite(link.lower) else -_NO_LIMIT])
+        upper = np.array([link.upper if np.isfinite(link.upper) else _NO_LIMIT])
         joint_id = model.addJoint(parent_joint, joint_model, _se3(placement), row_name,
                                   np.array([1e10]), np.array([1e10]), lower, upper)
         body_placement = _se3(after_joint)
