@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from . import parallel
 from .dynamics import inverse_dynamics_batch
 from .errors import InfeasibleTrajectory, InvalidInput
-from .robot import Robot
+from .robot import Robot, prismatic_joints
 from .trajectory import CartesianTrajectory, Trajectory
 
 __all__ = ["VIOLATION_KINDS", "FeasibilityReport", "Violation", "check"]
@@ -218,15 +218,12 @@ class FeasibilityReport:
 # -- checking --------------------------------------------------------------------------------
 def _joint_kinds(robot: Robot) -> tuple[bool, ...]:
     """Revolute flag per joint; only 1-DOF joints with nq = nv are supported."""
-    flags = []
     for joint in list(robot.model.joints)[1:]:
-        kind = joint.shortname()
         if joint.nq != 1 or joint.nv != 1:
             raise InvalidInput(
-                f"feasibility needs 1-DOF joints with nq = nv = 1; {kind} has nq={joint.nq}, nv={joint.nv}"
+                f"feasibility needs 1-DOF joints with nq = nv = 1; {joint.shortname()} has nq={joint.nq}, nv={joint.nv}"
             )
-        flags.append(kind.startswith("JointModelR"))
-    return tuple(flags)
+    return tuple(not prismatic for prismatic in prismatic_joints(robot.model))
 
 
 def _ratings(value: Any, nominal: Array, name: str, nq: int) -> tuple[Array, bool]:

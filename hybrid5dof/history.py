@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .errors import InvalidInput
+from .robot import prismatic_joints
 
 __all__ = ["History", "effort_unit", "joint_units"]
 
@@ -28,7 +29,7 @@ _OPTIONAL = ("tool_ref", "X", "F")
 
 def joint_units(model: Any) -> list[str]:
     """Position unit of each joint of a Pinocchio model: ``"m"`` (prismatic) or ``"rad"``."""
-    return ["m" if "P" in joint.shortname().replace("JointModel", "") else "rad" for joint in list(model.joints)[1:]]
+    return ["m" if prismatic else "rad" for prismatic in prismatic_joints(model)]
 
 
 def effort_unit(unit: str) -> str:

@@ -30,7 +30,7 @@ from .dynamics import (
 from .errors import InvalidInput, ModelError
 from .params import JOINT_NAMES, REFERENCE, Params, check_inertia
 
-__all__ = ["PARALLEL_JOINTS", "REFERENCE_FRAMES", "Robot", "load"]
+__all__ = ["PARALLEL_JOINTS", "REFERENCE_FRAMES", "Robot", "load", "prismatic_joints"]
 
 #: Joints of the parallel pair, locked in the equivalent serial model.
 PARALLEL_JOINTS = ("X1", "beta1", "s1", "X2", "beta2", "s2")
@@ -54,6 +54,11 @@ def _find_frame(model: pin.Model, name: str) -> int | None:
         return None
     return min(matches, key=lambda i: _FRAME_PREFERENCE.index(model.frames[i].type)
                if model.frames[i].type in _FRAME_PREFERENCE else len(_FRAME_PREFERENCE))
+
+
+def prismatic_joints(model: pin.Model) -> list[bool]:
+    """Per joint of ``model`` (universe excluded): True for prismatic (m, N), False otherwise (rad, N·m)."""
+    return [joint.shortname().startswith("JointModelP") for joint in list(model.joints)[1:]]
 
 
 class Robot:

@@ -38,6 +38,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import InvalidInput
+from ..robot import prismatic_joints
 from .base import Array, Controller, as_flag, as_gain, check_reference, plain_gain, robot_size
 from .dc_motor import REPORT_MOTOR, REPORT_PID, DCMotor, PIDGains, closed_loop_poles
 
@@ -51,11 +52,7 @@ REVOLUTE_GEAR = 100.0
 
 def _default_gears(robot: Any) -> Array:
     """One gear per joint from its Pinocchio type (prismatic or revolute)."""
-    gears = []
-    for joint in list(robot.model.joints)[1:]:
-        kind = joint.shortname()
-        gears.append(PRISMATIC_GEAR if ("Prismatic" in kind or kind.startswith("JointModelP")) else REVOLUTE_GEAR)
-    return np.array(gears, dtype=float)
+    return np.array([PRISMATIC_GEAR if prismatic else REVOLUTE_GEAR for prismatic in prismatic_joints(robot.model)])
 
 
 class IndependentJointPID(Controller):
