@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 
 from .errors import InvalidInput
 
-__all__ = ["as_batch", "as_finite_float", "as_float_array", "as_matrix", "as_vector", "positive_int"]
+__all__ = ["as_batch", "as_finite_array", "as_finite_float", "as_float_array", "as_matrix", "as_vector", "positive_int"]
 
 
 def as_float_array(value: Any, name: str) -> NDArray[np.float64]:
@@ -28,6 +28,17 @@ def _require_finite(array: NDArray[np.float64], name: str) -> None:
         raise InvalidInput(
             f"{name} must be finite; entry {where} is {float(array[where])!r} (NaN and inf are refused)"
         )
+
+
+def as_finite_array(value: Any, name: str) -> NDArray[np.float64]:
+    """``value`` as a finite float array of its own shape.
+
+    Raises:
+        InvalidInput: non-numeric or ragged entries, NaN or inf; the message names ``name``.
+    """
+    array = as_float_array(value, name)
+    _require_finite(array, name)
+    return array
 
 
 def as_finite_float(value: Any, name: str) -> float:

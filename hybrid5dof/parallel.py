@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._checks import as_finite_array
 from ._resolve import resolve_params
 from .errors import InvalidInput, JointLimitViolation, SingularConfiguration
 from .params import Params
@@ -54,19 +55,8 @@ SINGULAR_PHI2 = math.radians(89.9)
 Array = NDArray[np.float64]
 
 
-def _finite(value: Any, name: str) -> Array:
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"{name} must be numeric, got {value!r}") from exc
-    if not np.all(np.isfinite(array)):
-        where = tuple(int(i) for i in np.argwhere(~np.isfinite(array))[0])
-        raise InvalidInput(f"{name} must be finite; entry {where} is {array[where]!r} (NaN and inf are refused)")
-    return array
-
-
 def _pairs(value: Any, name: str) -> Array:
-    array = _finite(value, name)
+    array = as_finite_array(value, name)
     if array.ndim == 0 or array.shape[-1] != 2:
         raise InvalidInput(f"{name} must have shape (2,) or (..., 2), got shape {array.shape}")
     return array
@@ -86,7 +76,7 @@ def _broadcast(first: Array, first_name: str, second_shape: tuple[int, ...], sec
 def _map_pairs(phi2: Any, pairs: Any, name: str, matrices: Any, transpose: bool) -> Array:
     """Apply the 2×2 map ``matrices(phi2)`` (or its transpose) to ``pairs`` of shape S + (2,)."""
     vectors = _pairs(pairs, name)
-    phi2_array = _finite(phi2, "phi2")
+    phi2_array = as_finite_array(phi2, "phi2")
     try:
         np.broadcast_shapes(phi2_array.shape, vectors.shape[:-1])
     except ValueError as exc:
@@ -111,7 +101,7 @@ def check_singularity(phi2: Any) -> Array:
         InvalidInput: non-numeric, NaN or inf.
         SingularConfiguration: some |φ2| ≥ :data:`SINGULAR_PHI2` (89.9°).
     """
-    phi2 = _finite(phi2, "phi2")
+    phi2 = as_finite_array(phi2, "phi2")
     bad = np.abs(phi2) >= SINGULAR_PHI2
     if np.any(bad):
         where = tuple(int(i) for i in np.argwhere(bad)[0])
@@ -133,7 +123,7 @@ def check_screw_strokes(X1: Any, X2: Any, params: Params | None = None) -> None:
     """
     lo, hi = resolve_params(params).screw_stroke
     for screw, name, value in (("S1", "X1", X1), ("S2", "X2", X2)):
-        values = _finite(value, name)
+        values = as_finite_array(value, name)
         bad = (values < lo) | (values > hi)
         if np.any(bad):
             where = tuple(int(i) for i in np.argwhere(bad)[0])
@@ -178,7 +168,7 @@ def to_actuators(phi1: Any, phi2: Any, params: Params | None = None, *, check: b
         JointLimitViolation: a nut leaves its stroke (only with ``check``).
     """
     p = resolve_params(params)
-    phi1 = _finite(phi1, "phi1")
+    phi1 = as_finite_array(phi1, "phi1")
     phi2 = check_singularity(phi2)
     _broadcast(phi1, "phi1", phi2.shape, "phi2")
     X1, X2 = nut_positions(phi1, phi2, p.L3)
@@ -203,7 +193,7 @@ def from_actuators(X1: Any, X2: Any, params: Params | None = None, *, check: boo
         SingularConfiguration: |X2 − X1| so large that |φ2| ≥ 89.9°.
     """
     p = resolve_params(params)
-    X1, X2 = _finite(X1, "X1"), _finite(X2, "X2")
+    X1, X2 = as_finite_array(X1, "X1"), as_finite_array(X2, "X2")
     _broadcast(X1, "X1", X2.shape, "X2")
     if check:
         check_screw_strokes(X1, X2, p)

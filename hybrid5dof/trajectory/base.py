@@ -12,7 +12,7 @@ from typing import Any, NamedTuple, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_finite_float, as_float_array, as_matrix
+from .._checks import as_finite_array, as_finite_float
 from .._resolve import resolve_params
 from ..errors import InvalidInput
 from ..params import Params
@@ -80,16 +80,6 @@ def as_duration(value: Any) -> float:
     if duration < 0.0:
         raise InvalidInput(f"duration must be ≥ 0 s, got {duration!r}")
     return duration
-
-
-def as_finite_array(value: Any, name: str) -> Array:
-    """``value`` as a finite float array of its own shape.
-
-    Raises:
-        InvalidInput: non-numeric or ragged entries, NaN or inf; the message names ``name``.
-    """
-    array = as_float_array(value, name)
-    return as_matrix(array, array.shape, name)
 
 
 _Sample = TypeVar("_Sample", JointSample, TaskSample)
