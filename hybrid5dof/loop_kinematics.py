@@ -76,7 +76,7 @@ def check_serial_limits(q: Array, params: Params) -> None:
 
     φ4, φ5 are unlimited; the screw strokes are checked on X1, X2 computed from φ1, φ2.
     """
-    lower, upper = _limits(params)
+    lower, upper = params.limit_arrays
     x_min, x_max = params.screw_stroke
     if q.shape[0] == 1:  # one state (the dynamics hot path): plain floats are ~10× faster here
         row = q[0].tolist()
@@ -119,22 +119,6 @@ def check_not_singular(q: Array) -> None:
             f"phi2 = {float(phi2[bad[0]])!r} rad (sample {bad[0]}) is at or beyond the parallel pair's "
             f"singularity |phi2| ≥ {SINGULAR_PHI2:.6g} rad (89.9°): the nut positions φ1 ∓ (L3/2) tan φ2 diverge"
         )
-
-
-_LIMIT_CACHE: dict[int, tuple[Params, Array, Array]] = {}
-
-
-def _limits(params: Params) -> tuple[Array, Array]:
-    """(lower, upper) limit arrays of ``params``, cached: Params is frozen, and the cache holds a
-    reference to it, so its id cannot be reused by another object while the entry lives."""
-    cached = _LIMIT_CACHE.get(id(params))
-    if cached is None or cached[0] is not params:
-        if len(_LIMIT_CACHE) > 64:
-            _LIMIT_CACHE.clear()
-        lower, upper = params.lower, params.upper
-        lower.flags.writeable = upper.flags.writeable = False
-        cached = _LIMIT_CACHE[id(params)] = (params, lower, upper)
-    return cached[1], cached[2]
 
 
 def _check_stroke(x: Array, params: Params) -> None:

@@ -8,6 +8,7 @@ the Pinocchio models and the hand-derived references all read from
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -197,6 +198,13 @@ class Params:
     def upper(self) -> NDArray[np.float64]:
         """Upper joint limits as an array, shape (5,)."""
         return np.array(self.q_upper, dtype=float)
+
+    @functools.cached_property
+    def limit_arrays(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(lower, upper) joint limits, shape (5,) each, computed once and read-only (hot paths)."""
+        lower, upper = self.lower, self.upper
+        lower.flags.writeable = upper.flags.writeable = False
+        return lower, upper
 
     @property
     def nut_mass(self) -> float:
