@@ -19,8 +19,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import best_of
 
 import hybrid5dof
-from hybrid5dof.closed_loop import ClosedLoopRobot, load_closed_loop
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.closed_loop import ClosedLoopRobot, load_closed_loop
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 __all__ = ["main"]
 

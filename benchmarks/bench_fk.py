@@ -12,7 +12,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import best_of, machine
 
 import hybrid5dof
-from hybrid5dof import kinematics
+from hybrid5dof.machines.hybrid5dof import kinematics
 
 
 def main() -> None:

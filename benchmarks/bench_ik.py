@@ -12,8 +12,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import best_of, machine
 
 import hybrid5dof
-from hybrid5dof import kinematics, numerical_ik, parallel
-from hybrid5dof.params import REFERENCE
+from hybrid5dof import numerical_ik
+from hybrid5dof.machines.hybrid5dof import kinematics, parallel
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 TARGET_POSES_PER_S = 1e6
 

@@ -16,7 +16,7 @@ from _common import best_of, machine
 
 import hybrid5dof
 from hybrid5dof import feasibility, trajectory
-from hybrid5dof.closed_loop import load_closed_loop
+from hybrid5dof.machines.hybrid5dof.closed_loop import load_closed_loop
 
 
 def main() -> None:

@@ -13,7 +13,7 @@ import pinocchio as pin
 
 import hybrid5dof
 from hybrid5dof.example_robots import load_example
-from hybrid5dof.kinematics.forward import tool_point
+from hybrid5dof.machines.hybrid5dof.kinematics.forward import tool_point
 from hybrid5dof.robot import Robot
 from hybrid5dof.workspace import REPORT_GRID, grid_axes, sample_workspace, volume
 

@@ -18,8 +18,7 @@ __version__ = "0.1.0"
 import importlib
 from typing import Any
 
-from . import description, dh, kinematics, params
-from .closed_loop import ClosedLoopRobot, load_closed_loop
+from . import dh
 from .errors import (
     ConvergenceError,
     Hybrid5dofError,
@@ -35,8 +34,11 @@ from .errors import (
 )
 from .example_robots import load_example
 from .history import History
-from .params import REFERENCE, Params
-from .robot import Robot, load
+from .machines.hybrid5dof import description, kinematics, params
+from .machines.hybrid5dof.closed_loop import ClosedLoopRobot, load_closed_loop
+from .machines.hybrid5dof.params import REFERENCE, Params
+from .machines.hybrid5dof.serial import load
+from .robot import Robot
 from .simulation import simulate
 from .urdf_loader import from_urdf
 

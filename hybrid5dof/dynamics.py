@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 from ._checks import as_batch, as_vector
 from .errors import InvalidInput, InvalidParameters, SimulationDiverged
-from .params import Params, check_inertia
+from .inertia import check_inertia
 
 if TYPE_CHECKING:  # the Robot imports this module; only the type checker needs the name
     from .robot import Robot
@@ -169,8 +169,8 @@ class JointFriction:
         return cls(np.zeros(nv), np.zeros(nv))
 
     @classmethod
-    def from_params(cls, params: Params, velocity_scale: float = DEFAULT_COULOMB_VELOCITY_SCALE) -> JointFriction:
-        """Friction of the hybrid robot from ``params.viscous_friction`` / ``coulomb_friction``."""
+    def from_params(cls, params: Any, velocity_scale: float = DEFAULT_COULOMB_VELOCITY_SCALE) -> JointFriction:
+        """Friction from any parameter set with ``viscous_friction`` and ``coulomb_friction`` sequences (nv,)."""
         return cls(np.array(params.viscous_friction, float), np.array(params.coulomb_friction, float), velocity_scale)
 
     @property

@@ -23,9 +23,9 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from . import parallel
 from .dynamics import inverse_dynamics_batch
 from .errors import InfeasibleTrajectory, InvalidInput
+from .machines.hybrid5dof import parallel
 from .robot import Robot, prismatic_joints
 from .trajectory import CartesianTrajectory, Trajectory
 

@@ -26,11 +26,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._checks import as_batch
-from ._resolve import resolve_params
 from .errors import InvalidInput
-from .kinematics.jacobian import TASK_ROWS
-from .parallel import check_singularity
-from .params import Params
+from .machines.hybrid5dof._resolve import resolve_params
+from .machines.hybrid5dof.kinematics.jacobian import TASK_ROWS
+from .machines.hybrid5dof.parallel import check_singularity
+from .machines.hybrid5dof.params import Params
 from .robot import Robot
 
 __all__ = [

@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from ._checks import as_finite_float, as_vector, positive_int
 from .errors import ConvergenceError, InvalidInput
-from .kinematics.inverse import check_rigid_transform
+from .machines.hybrid5dof.kinematics.inverse import check_rigid_transform
 from .robot import Robot
 
 __all__ = ["IKResult", "solve"]

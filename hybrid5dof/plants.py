@@ -13,9 +13,9 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from .closed_loop import load_closed_loop
 from .errors import InvalidInput
-from .parallel import screw_forces
+from .machines.hybrid5dof.closed_loop import load_closed_loop
+from .machines.hybrid5dof.parallel import screw_forces
 
 __all__ = ["ClosedLoopPlant", "Disturbance", "SerialPlant"]
 

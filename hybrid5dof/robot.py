@@ -16,24 +16,17 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from . import description
-from ._resolve import resolve_params
 from .dynamics import (
     JointFriction,
     check_finite_output,
-    check_mass_matrix,
-    check_model_inertias,
     fast_pair,
     fast_triple,
     fast_vector,
 )
 from .errors import InvalidInput, ModelError
-from .params import JOINT_NAMES, REFERENCE, Params, check_inertia
 
-__all__ = ["PARALLEL_JOINTS", "REFERENCE_FRAMES", "Robot", "load", "prismatic_joints"]
+__all__ = ["REFERENCE_FRAMES", "Robot", "prismatic_joints"]
 
-#: Joints of the parallel pair, locked in the equivalent serial model.
-PARALLEL_JOINTS = ("X1", "beta1", "s1", "X2", "beta2", "s2")
 
 #: Names accepted by ``reference=`` and their Pinocchio meaning.
 REFERENCE_FRAMES = {
@@ -69,8 +62,14 @@ class Robot:
         tool_frame: name of the frame that :meth:`fk` and :meth:`jacobian` refer to.
         visual_model: visual geometry (optional).
         collision_model: collision geometry (optional).
-        params: the hybrid robot's parameter set, or ``None`` for other robots.
         name: a human-readable name.
+        lower, upper: joint limits (nq,) [m or rad], ``±inf`` for unlimited joints; the model's
+            ``lowerPositionLimit`` / ``upperPositionLimit`` when ``None``.
+        friction: joint friction applied by the dynamics methods; none when ``None``.
+        machine: the machine plug-in's hook object (:class:`hybrid5dof.machine.MachineHooks`) for a
+            robot that is one of the toolkit's machines, ``None`` for any other robot.
+        params: the machine's parameter set, kept for the user (``robot.params``); generic code
+            never reads it.
 
     Raises:
         ModelError: ``model`` is not a Pinocchio model, or the tool frame does not exist in it.
@@ -83,8 +82,12 @@ class Robot:
         *,
         visual_model: pin.GeometryModel | None = None,
         collision_model: pin.GeometryModel | None = None,
-        params: Params | None = None,
         name: str | None = None,
+        lower: Any = None,
+        upper: Any = None,
+        friction: JointFriction | None = None,
+        machine: Any = None,
+        params: Any = None,
     ) -> None:
         if not isinstance(model, pin.Model):
             raise ModelError(f"model must be a pinocchio.Model, got {type(model).__name__}")
@@ -99,7 +102,13 @@ class Robot:
         self.visual_model = visual_model
         self.collision_model = collision_model
         self.params = params
+        self.machine = machine
         self.name = name or model.name
+        self._lower = None if lower is None else np.array(lower, dtype=float).reshape(model.nq)
+        self._upper = None if upper is None else np.array(upper, dtype=float).reshape(model.nq)
+        self._friction: JointFriction | None = None
+        if friction is not None:
+            self.friction = friction
 
     # -- sizes and names ---------------------------------------------------------------
     @property
@@ -119,16 +128,16 @@ class Robot:
 
     @property
     def q_lower(self) -> Array:
-        """Lower joint limits; ``-inf`` for unlimited joints of the hybrid robot."""
-        if self.params is not None:
-            return self.params.lower
+        """Lower joint limits (nq,); ``-inf`` for unlimited joints when the robot was given its limits."""
+        if self._lower is not None:
+            return self._lower
         return np.array(self.model.lowerPositionLimit, dtype=float)
 
     @property
     def q_upper(self) -> Array:
-        """Upper joint limits; ``+inf`` for unlimited joints of the hybrid robot."""
-        if self.params is not None:
-            return self.params.upper
+        """Upper joint limits (nq,); ``+inf`` for unlimited joints when the robot was given its limits."""
+        if self._upper is not None:
+            return self._upper
         return np.array(self.model.upperPositionLimit, dtype=float)
 
     def neutral(self) -> Array:
@@ -224,13 +233,12 @@ class Robot:
     def friction(self) -> JointFriction:
         """Joint friction applied by the dynamics methods (:class:`hybrid5dof.dynamics.JointFriction`).
 
-        Defaults to ``params.viscous_friction`` / ``params.coulomb_friction`` for the hybrid
-        robot and to no friction for other robots; assign a ``JointFriction`` to change it.
+        Defaults to the ``friction=`` given at construction (the machines give theirs), else none;
+        assign a ``JointFriction`` to change it.
         """
         friction = self._friction
         if friction is None:
-            params = self.params
-            friction = JointFriction.zero(self.nv) if params is None else JointFriction.from_params(params)
+            friction = JointFriction.zero(self.nv)
             self._friction = friction
         return friction
 
@@ -301,58 +309,3 @@ class Robot:
         below the base). Bodies fixed to the base are left out (constant).
         """
         return pin.computePotentialEnergy(self.model, self.data, fast_vector(q, self._q_shape, "q"))  # a Python float
-
-
-def _serial_reference_locks(full: pin.Model, params: Params) -> np.ndarray:
-    """Full-tree configuration for q = 0, used as the locked values of the parallel joints."""
-    q_full = pin.neutral(full)
-    q_full[full.joints[full.getJointId("s1")].idx_q] = 0.5 * params.L3
-    q_full[full.joints[full.getJointId("s2")].idx_q] = 0.5 * params.L3
-    return q_full
-
-
-def build_full_model(params: Params | None = None) -> tuple[pin.Model, pin.GeometryModel, pin.GeometryModel, str]:
-    """The tree of the whole machine (11 joints) with visual and collision geometry.
-
-    Returns:
-        (model, visual_model, collision_model, urdf_text).
-    """
-    p = resolve_params(params)
-    urdf = description.URDF_PATH.read_text() if p == REFERENCE else description.render_urdf(p)
-    try:
-        model = pin.buildModelFromXML(urdf)
-        visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)
-        collision = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.COLLISION)
-    except (RuntimeError, ValueError) as exc:
-        raise ModelError(f"Pinocchio could not parse the hybrid5dof URDF: {exc}") from exc
-    model.armature[:] = 0.0
-    return model, visual, collision, urdf
-
-
-def load(params: Params | None = None) -> Robot:
-    """Load the hybrid robot's equivalent serial chain (SPEC §2).
-
-    Args:
-        params: parameter set; the reference set of SPEC §3 when ``None``.
-
-    Returns:
-        A :class:`Robot` with nq = nv = 5, joints ``phi1..phi5`` and tool frame ``"tool"``.
-    """
-    p = resolve_params(params)
-    for link_index in range(1, 6):  # again here: a frozen dataclass can still be mutated behind its back
-        check_inertia(f"link {link_index}", *p.link(link_index))
-    full, visual, collision, _ = build_full_model(p)
-    locked = [full.getJointId(name) for name in PARALLEL_JOINTS]
-    q_locked = _serial_reference_locks(full, p)
-    model, (visual, collision) = pin.buildReducedModel(full, [visual, collision], locked, q_locked)
-    if tuple(model.names)[1:] != JOINT_NAMES:
-        raise ModelError(f"expected serial joints {JOINT_NAMES}, got {tuple(model.names)[1:]}")
-    model.name = "hybrid5dof"
-    model.gravity.linear = np.array([0.0, 0.0, -p.gravity])
-    model.armature = np.array(p.rotor_inertia, dtype=float)
-    # Params validated itself at construction; re-check what Pinocchio will actually use
-    # (it never validates inertias, and a singular M makes ABA return NaN).
-    check_model_inertias(model)
-    robot = Robot(model, "tool", visual_model=visual, collision_model=collision, params=p, name="hybrid5dof")
-    check_mass_matrix(robot)
-    return robot

@@ -22,7 +22,7 @@ from .control.base import controller_law
 from .errors import InfeasibleTrajectory, InvalidInput
 from .history import History, joint_units
 from .integrators import INTEGRATORS, ClosedLoopPlant, Recorder, SerialPlant, integrate
-from .params import Params
+from .machines.hybrid5dof.params import Params
 
 __all__ = ["INTEGRATORS", "STABILITY_BOUNDS", "mass_perturbed", "max_stable_step", "simulate"]
 
@@ -159,7 +159,7 @@ def _reference_arrays(trajectory: Any, times: Array, nv: int) -> tuple[type, Arr
 def _tool_poses(robot: Any, q: Array) -> Array:
     """Tool poses (N, 4, 4): the closed form for the hybrid robot, Pinocchio otherwise."""
     if robot.params is not None and robot.nq == 5:
-        from .kinematics import forward
+        from .machines.hybrid5dof.kinematics import forward
 
         return np.asarray(forward(q, robot.params))
     import pinocchio as pin
@@ -176,7 +176,7 @@ def _screw_records(robot: Any, q: Array, tau: Array) -> tuple[Array | None, Arra
     """Nut positions X1, X2 [m] and the screw forces F1, F2 [N] of τ1, τ2 (virtual work)."""
     if robot.params is None:
         return None, None
-    from .parallel import actuator_forces, to_actuators
+    from .machines.hybrid5dof.parallel import actuator_forces, to_actuators
 
     x1, x2 = to_actuators(q[:, 0], q[:, 1], robot.params, check=False)
     forces = actuator_forces(q[:, 1], tau[:, :2], robot.params)

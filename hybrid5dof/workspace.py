@@ -25,13 +25,14 @@ from numpy.typing import NDArray
 from tqdm.auto import tqdm
 
 from ._checks import as_batch, as_finite_float, positive_int
-from ._resolve import resolve_params
 from .errors import InvalidInput, ModelError
 from .joint_grid import finite_limits, grid_axes, joint_samples, limits_arg
-from .kinematics import inverse_position
-from .kinematics.forward import tool_point
-from .params import REFERENCE, Params
-from .robot import Robot, load
+from .machines.hybrid5dof._resolve import resolve_params
+from .machines.hybrid5dof.kinematics import inverse_position
+from .machines.hybrid5dof.kinematics.forward import tool_point
+from .machines.hybrid5dof.params import REFERENCE, Params
+from .machines.hybrid5dof.serial import load
+from .robot import Robot
 
 __all__ = [
     "METHODS",

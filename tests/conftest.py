@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 
 import hybrid5dof
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 settings.register_profile(
     "default",

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from hybrid5dof.cli import main
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 L0, L1, L3 = REFERENCE.L0, REFERENCE.L1, REFERENCE.L3
 

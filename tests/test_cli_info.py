@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hybrid5dof.cli import main
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 L0, L1 = REFERENCE.L0, REFERENCE.L1
 

@@ -11,16 +11,10 @@ from helpers import clip_phi2, rk4_step, screw_jacobian
 from hypothesis import given, settings
 
 import hybrid5dof
-from hybrid5dof import (
-    InvalidInput,
-    InvalidParameters,
-    JointLimitViolation,
-    SimulationDiverged,
-    SingularConfiguration,
-)
-from hybrid5dof.closed_loop import load_closed_loop
-from hybrid5dof.loop_kinematics import TREE_JOINTS
-from hybrid5dof.params import REFERENCE
+from hybrid5dof import InvalidInput, InvalidParameters, JointLimitViolation, SimulationDiverged, SingularConfiguration
+from hybrid5dof.machines.hybrid5dof.closed_loop import load_closed_loop
+from hybrid5dof.machines.hybrid5dof.loop_kinematics import TREE_JOINTS
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 ACTUATED = [0, 3, 8, 9, 10]  # X1, X2, phi3, phi4, phi5 in the tree order
 MASSLESS = REFERENCE.replace(nut_block_mass=0.0)

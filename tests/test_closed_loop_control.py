@@ -12,9 +12,9 @@ from hypothesis import given, settings
 
 import hybrid5dof
 from hybrid5dof import InvalidInput, SingularConfiguration, trajectory
-from hybrid5dof.closed_loop import load_closed_loop
 from hybrid5dof.control import ComputedTorque, IndependentJointPID, PDGravity, SlidingMode
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.closed_loop import load_closed_loop
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 MASSLESS_WITH_FRICTION = REFERENCE.replace(
     nut_block_mass=0.0,

@@ -18,7 +18,7 @@ import hybrid5dof
 from hybrid5dof.control import ComputedTorque, IndependentJointPID, PDGravity, SlidingMode, pid_step_scenario
 from hybrid5dof.control.dc_motor import REPORT_MOTOR, DCMotor
 from hybrid5dof.errors import InvalidInput
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 
 class Sample(NamedTuple):

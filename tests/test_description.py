@@ -10,8 +10,9 @@ import pinocchio as pin
 import pytest
 import yourdfpy
 
-from hybrid5dof import ModelError, description
-from hybrid5dof.params import REFERENCE
+from hybrid5dof import ModelError
+from hybrid5dof.machines.hybrid5dof import description
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 from hybrid5dof.urdf_loader import from_urdf
 
 PARTS = ("gantry", "screw_1", "screw_2", "nut_1", "nut_2", "block_1", "block_2", "turntable",

@@ -11,15 +11,8 @@ from conftest import any_q, any_v, in_limit_q
 from hypothesis import given
 
 from hybrid5dof import InvalidParameters, ModelError
-from hybrid5dof.dh import (
-    DHLink,
-    build_robot,
-    chain_transforms,
-    hybrid_dh_table,
-    modified_dh_transform,
-    standard_dh_transform,
-    to_urdf,
-)
+from hybrid5dof.dh import DHLink, build_robot, chain_transforms, modified_dh_transform, standard_dh_transform, to_urdf
+from hybrid5dof.machines.hybrid5dof.dh_table import hybrid_dh_table
 from hybrid5dof.urdf_loader import from_urdf
 
 

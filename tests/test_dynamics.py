@@ -12,10 +12,11 @@ from hypothesis import given
 
 import hybrid5dof
 from hybrid5dof import dynamics
-from hybrid5dof.dh import chain_transforms, hybrid_dh_table
+from hybrid5dof.dh import chain_transforms
 from hybrid5dof.dynamics import JointFriction
 from hybrid5dof.errors import InvalidInput, InvalidParameters, SimulationDiverged
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.dh_table import hybrid_dh_table
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 LOSSY = REFERENCE.replace(
     rotor_inertia=(2.0, 0.35, 1.5, 0.08, 0.05),
@@ -107,7 +108,7 @@ def test_potential_energy_is_sum_of_m_g_z_of_the_dh_coms(robot, params, q) -> No
 
 @given(q=any_q(), v=any_v())
 def test_kinetic_energy_is_half_vt_m_v_with_rotor_inertia(lossy_robot, q, v) -> None:
-    from hybrid5dof.reference import hybrid_newton_euler
+    from hybrid5dof.machines.hybrid5dof.newton_euler import hybrid_newton_euler
 
     M = hybrid_newton_euler(LOSSY).mass_matrix(q)  # independent M, armature on the diagonal
     assert lossy_robot.kinetic_energy(q, v) == pytest.approx(0.5 * v @ M @ v, rel=1e-10, abs=1e-12)

@@ -10,10 +10,10 @@ import pytest
 
 import hybrid5dof
 from hybrid5dof import feasibility, trajectory
-from hybrid5dof.closed_loop import load_closed_loop
 from hybrid5dof.errors import InfeasibleTrajectory, InvalidInput
 from hybrid5dof.example_robots import load_example
-from hybrid5dof.kinematics import forward
+from hybrid5dof.machines.hybrid5dof.closed_loop import load_closed_loop
+from hybrid5dof.machines.hybrid5dof.kinematics import forward
 
 G = 9.80665
 OMEGA = 10.0 * math.pi / 3.0  # saddle x frequency [rad/s]

@@ -10,9 +10,9 @@ import pytest
 from conftest import in_limit_q
 from hypothesis import given
 
-from hybrid5dof import kinematics
 from hybrid5dof.errors import InvalidInput, UnreachablePose
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof import kinematics
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 L0, L1 = REFERENCE.L0, REFERENCE.L1
 rng = np.random.default_rng(7)

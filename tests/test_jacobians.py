@@ -10,7 +10,7 @@ from hypothesis import given
 from report_jacobian import report_jee
 
 from hybrid5dof import InvalidInput, UnreachablePose
-from hybrid5dof.kinematics import (
+from hybrid5dof.machines.hybrid5dof.kinematics import (
     forward,
     jacobian_base,
     jacobian_base_derivative,

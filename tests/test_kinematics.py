@@ -9,9 +9,11 @@ import pytest
 from conftest import any_q, in_limit_q
 from hypothesis import given
 
-from hybrid5dof import InvalidInput, kinematics
-from hybrid5dof.dh import chain_transforms, hybrid_dh_table
-from hybrid5dof.params import REFERENCE
+from hybrid5dof import InvalidInput
+from hybrid5dof.dh import chain_transforms
+from hybrid5dof.machines.hybrid5dof import kinematics
+from hybrid5dof.machines.hybrid5dof.dh_table import hybrid_dh_table
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 
 def _pinocchio_fk(robot, q):
@@ -95,7 +97,8 @@ def test_bad_input_is_refused(q, match):
 
 def test_params_must_be_a_parameter_set(robot):
     """A Robot or a dict passed as params gets the toolkit's error, not an AttributeError."""
-    from hybrid5dof import parallel, workspace
+    from hybrid5dof import workspace
+    from hybrid5dof.machines.hybrid5dof import parallel
 
     q, T = np.zeros(5), kinematics.forward(np.zeros(5))
     calls = [

@@ -10,9 +10,9 @@ from conftest import any_v, in_limit_q
 from hypothesis import given, settings
 
 from hybrid5dof import InvalidInput, JointLimitViolation
-from hybrid5dof.closed_loop import load_closed_loop
-from hybrid5dof.loop_kinematics import TREE_JOINTS, tree_configuration
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.closed_loop import load_closed_loop
+from hybrid5dof.machines.hybrid5dof.loop_kinematics import TREE_JOINTS, tree_configuration
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 ACTUATED = [TREE_JOINTS.index(n) for n in ("X1", "X2", "phi3", "phi4", "phi5")]
 
@@ -125,7 +125,7 @@ def test_tree_state_equals_differences_of_a_serial_path(loop, q, v, a):
 @settings(max_examples=25)
 def test_serial_velocity_map_and_its_rate_equal_finite_differences(q, v):
     """G q̇ = d(q_tree)/dt and Ġ = dG/dt along q + t q̇ (central differences), Ġ q̇ = the bias."""
-    from hybrid5dof.loop_kinematics import (
+    from hybrid5dof.machines.hybrid5dof.loop_kinematics import (
         serial_efforts,
         serial_tree_motion,
         serial_velocity_bias,
@@ -203,7 +203,7 @@ def test_rejects_bad_shapes_and_non_finite(loop):
 @settings(max_examples=20)
 def test_screw_positions_agree_with_the_parallel_module(q):
     """Two independent implementations of SPEC §4 (hybrid5dof.parallel, written separately)."""
-    from hybrid5dof import parallel
+    from hybrid5dof.machines.hybrid5dof import parallel
 
     x1, x2 = parallel.to_actuators(q[0], q[1])
     q_tree = tree_configuration(q)

@@ -13,8 +13,9 @@ from hypothesis import given
 
 import hybrid5dof
 from hybrid5dof.dh import DHLink
-from hybrid5dof.params import REFERENCE
-from hybrid5dof.reference import Body, NewtonEuler, hybrid_newton_euler
+from hybrid5dof.machines.hybrid5dof.newton_euler import hybrid_newton_euler
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
+from hybrid5dof.reference import Body, NewtonEuler
 
 RTOL = 1e-9
 

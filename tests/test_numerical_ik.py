@@ -9,9 +9,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from hybrid5dof import kinematics, numerical_ik
+from hybrid5dof import numerical_ik
 from hybrid5dof.errors import ConvergenceError, Hybrid5dofError, InvalidInput
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof import kinematics
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 rng = np.random.default_rng(11)
 

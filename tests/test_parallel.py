@@ -11,10 +11,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from hybrid5dof import parallel
 from hybrid5dof.errors import InvalidInput, JointLimitViolation, SingularConfiguration
-from hybrid5dof.params import REFERENCE
-from hybrid5dof.robot import build_full_model
+from hybrid5dof.machines.hybrid5dof import parallel
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.serial import build_full_model
 
 L3 = REFERENCE.L3
 PHI2_MAX = REFERENCE.q_upper[1]

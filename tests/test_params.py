@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from hybrid5dof import InvalidParameters, Params
-from hybrid5dof.params import REFERENCE, check_inertia, pseudo_inertia
+from hybrid5dof.inertia import check_inertia, pseudo_inertia
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 
 
 def _with_link_inertia(index: int, inertia: np.ndarray) -> Params:

@@ -10,8 +10,9 @@ from hypothesis import given
 
 import hybrid5dof
 from hybrid5dof import InvalidInput, ModelError
-from hybrid5dof.params import REFERENCE
-from hybrid5dof.robot import Robot, build_full_model
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.serial import build_full_model
+from hybrid5dof.robot import Robot
 
 
 def test_structure(robot):

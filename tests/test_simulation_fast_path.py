@@ -16,7 +16,7 @@ import hybrid5dof
 from hybrid5dof import control, trajectory
 from hybrid5dof.control.base import simulation_law
 from hybrid5dof.errors import SimulationDiverged
-from hybrid5dof.params import REFERENCE
+from hybrid5dof.machines.hybrid5dof.params import REFERENCE
 from hybrid5dof.simulation import simulate
 
 Q_START = np.array([0.3, 0.2, 0.5, 0.1, -0.2])

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from hybrid5dof import trajectory as traj
 from hybrid5dof.errors import InvalidInput, SingularConfiguration, UnreachablePose
-from hybrid5dof.kinematics import forward
+from hybrid5dof.machines.hybrid5dof.kinematics import forward
 
 _finite = {"allow_nan": False, "allow_infinity": False}
 

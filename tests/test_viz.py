@@ -23,7 +23,8 @@ from hypothesis import given
 
 import hybrid5dof
 from hybrid5dof.errors import InvalidInput, ViewerError
-from hybrid5dof.kinematics import forward
+from hybrid5dof.machines.hybrid5dof.kinematics import forward
+from hybrid5dof.machines.hybrid5dof.serial import build_full_model
 from hybrid5dof.viz import RobotScene, export_html, export_scene_html, frame_indices, tree_configuration
 from hybrid5dof.viz.live import LiveViewer, connect, start_server
 from tests.conftest import in_limit_q
@@ -46,7 +47,7 @@ def _commands(html: str) -> list[dict]:
 # -- loop closure and placements --------------------------------------------------------------
 @given(q=in_limit_q())
 def test_tree_configuration_closes_both_loops(q: np.ndarray) -> None:
-    model, _, _, _ = hybrid5dof.robot.build_full_model()
+    model, _, _, _ = build_full_model()
     data = model.createData()
     pin.framesForwardKinematics(model, data, tree_configuration(q))
     for i in (1, 2):

@@ -23,7 +23,7 @@ def run_demo(out_dir: str | Path, *, progress: bool = True) -> tuple[Any, dict[s
     """
     from .. import control, trajectory
     from ..errors import Hybrid5dofError
-    from ..robot import load
+    from ..machines.hybrid5dof.serial import load
     from ..simulation import simulate
     from .simulate import export_html, write_outputs
 

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ..params import JOINT_NAMES
+from ..machines.hybrid5dof.params import JOINT_NAMES
 
 __all__ = ["register", "solve_point"]
 
@@ -34,9 +34,9 @@ def solve_point(point: Any, psi: float = 0.0, phi5: float = 0.0, *, all_branches
     """
     from .._checks import as_finite_float, as_vector
     from ..errors import SingularConfiguration
-    from ..kinematics import forward, inverse
-    from ..parallel import to_actuators
-    from ..params import REFERENCE
+    from ..machines.hybrid5dof.kinematics import forward, inverse
+    from ..machines.hybrid5dof.parallel import to_actuators
+    from ..machines.hybrid5dof.params import REFERENCE
 
     p = REFERENCE
     position = as_vector(point, 3, "point")

@@ -25,7 +25,7 @@ def summary(q: Any = None) -> dict[str, Any]:
     Raises:
         InvalidInput: q of the wrong shape, NaN or inf.
     """
-    from ..robot import load
+    from ..machines.hybrid5dof.serial import load
 
     robot = load()
     q = np.zeros(robot.nq) if q is None else robot.check_q(q)

@@ -88,7 +88,7 @@ def write_outputs(history: Any, out: Path, *, html: str | None = None, limits: A
         The summary dict with an added ``files`` entry (paths as strings).
     """
     from .. import plots
-    from ..params import JOINT_NAMES, REFERENCE
+    from ..machines.hybrid5dof.params import JOINT_NAMES, REFERENCE
 
     if limits is None and tuple(history.joint_names) == JOINT_NAMES:
         limits = (REFERENCE.q_lower, REFERENCE.q_upper)
@@ -151,7 +151,7 @@ def run(args: argparse.Namespace, *, progress: bool) -> Any:
     joint PID, the motor rotors it drives (``IndependentJointPID.plant_params``: reflected
     inertia and damping belong to the plant, without them the motor loop is unstable).
     """
-    from ..robot import load
+    from ..machines.hybrid5dof.serial import load
     from ..simulation import mass_perturbed, simulate
 
     robot = load()
@@ -159,7 +159,7 @@ def run(args: argparse.Namespace, *, progress: bool) -> Any:
     traj = build_trajectory(args.trajectory)
     controller_model: Any = robot
     if args.controller_model == "closed-loop":
-        from ..closed_loop import load_closed_loop
+        from ..machines.hybrid5dof.closed_loop import load_closed_loop
 
         # the exact machine model (nuts, blocks, sliders) in the serial coordinates
         controller_model = load_closed_loop(robot.params).serial_model()

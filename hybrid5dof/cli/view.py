@@ -21,7 +21,7 @@ __all__ = ["TRAJECTORIES", "register", "run"]
 
 def _outside_limits(q: np.ndarray) -> str | None:
     """A note naming the joints of ``q`` outside the reference limits, or ``None``."""
-    from ..params import JOINT_NAMES, REFERENCE
+    from ..machines.hybrid5dof.params import JOINT_NAMES, REFERENCE
 
     lower, upper = np.array(REFERENCE.q_lower), np.array(REFERENCE.q_upper)
     bad = [f"{name} = {value:.4g} not in [{lo:.4g}, {hi:.4g}]"

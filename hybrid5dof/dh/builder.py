@@ -10,7 +10,7 @@ import pinocchio as pin
 
 from .._checks import as_vector
 from ..errors import InvalidInput, ModelError
-from ..params import check_inertia
+from ..inertia import check_inertia
 from ..robot import Robot
 from .table import CONVENTIONS, DHLink, dh_transform
 

@@ -16,16 +16,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._checks import as_batch
-from .._resolve import resolve_params
 from ..errors import ModelError
-from ..params import Params
 
 __all__ = [
     "CONVENTIONS",
     "DHLink",
     "chain_transforms",
     "dh_transform",
-    "hybrid_dh_table",
     "modified_dh_transform",
     "standard_dh_transform",
 ]
@@ -143,28 +140,3 @@ def chain_transforms(links: list[DHLink], q: Any, convention: str = "modified") 
         current = current @ dh_transform(convention, link.alpha, link.a, theta, d)
         poses[:, k] = current
     return poses if batched else poses[0]
-
-
-def hybrid_dh_table(params: Params | None = None) -> list[DHLink]:
-    """SPEC §2's modified-DH table of the hybrid robot, with limits and link inertials.
-
-    Rows 1..5 are the joints φ1..φ5, row 6 the fixed tool frame (SPEC §2).
-    """
-    p = resolve_params(params)
-    quarter = np.pi / 4
-    geometry: list[tuple[float, float, float, float, JointType, str]] = [
-        (np.pi / 2, 0.0, 0.0, 0.0, "prismatic", "phi1"),
-        (np.pi / 2, 0.0, 0.0, 0.0, "revolute", "phi2"),
-        (0.0, 0.0, p.L0, np.pi / 2, "prismatic", "phi3"),
-        (0.0, p.L1, 0.0, 0.0, "revolute", "phi4"),
-        (quarter, 0.0, 0.0, 0.0, "revolute", "phi5"),
-    ]
-    rows = []
-    for i, (alpha, a, d, theta, joint, name) in enumerate(geometry):
-        mass, com, inertia = p.link(i + 1)
-        rows.append(
-            DHLink(alpha, a, d, theta, joint, name, lower=p.q_lower[i], upper=p.q_upper[i], mass=mass,
-                   com=tuple(com.tolist()), inertia=tuple(tuple(row) for row in inertia.tolist()))
-        )
-    rows.append(DHLink(-quarter, 0.0, 0.0, 0.0, "fixed", "tool"))
-    return rows

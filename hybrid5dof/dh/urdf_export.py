@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
 
 import coal
 import pinocchio as pin
 
-from ..description import UNLIMITED_URDF_BOUND
 from ..errors import ModelError
 
-__all__ = ["to_urdf"]
+__all__ = ["UNLIMITED_URDF_BOUND", "to_urdf"]
+
+#: URDF revolute joints need finite limits; unlimited joints are written with this bound [rad].
+#: It allows every angle (two full turns of travel), like UR arms.
+UNLIMITED_URDF_BOUND = 2.0 * math.pi
 
 _AXES = {"RX": ("revolute", "1 0 0"), "RY": ("revolute", "0 1 0"), "RZ": ("revolute", "0 0 1"),
          "PX": ("prismatic", "1 0 0"), "PY": ("prismatic", "0 1 0"), "PZ": ("prismatic", "0 0 1")}

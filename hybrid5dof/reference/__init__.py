@@ -2,6 +2,6 @@
 
 from __future__ import annotations
 
-from .newton_euler import Body, NewtonEuler, hybrid_newton_euler
+from .newton_euler import Body, NewtonEuler
 
-__all__ = ["Body", "NewtonEuler", "hybrid_newton_euler"]
+__all__ = ["Body", "NewtonEuler"]

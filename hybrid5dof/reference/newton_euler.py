@@ -34,11 +34,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._checks import as_vector
-from ..dh import DHLink, hybrid_dh_table, modified_dh_transform
+from ..dh import DHLink, modified_dh_transform
 from ..errors import InvalidInput
-from ..params import REFERENCE, Params
 
-__all__ = ["Body", "NewtonEuler", "hybrid_newton_euler"]
+__all__ = ["Body", "NewtonEuler"]
 
 Array = NDArray[np.float64]
 _Z = np.array([0.0, 0.0, 1.0])
@@ -170,25 +169,3 @@ class NewtonEuler:
         """V(q, q̇) = τ − M q̈ − g (C q̇, plus friction when on), shape (n,)."""
         qdd = np.zeros(self.n) if qdd is None else np.asarray(qdd, dtype=float)
         return self.torques(q, qd, qdd) - self.mass_matrix(q) @ qdd - self.gravity(q)
-
-
-def hybrid_newton_euler(
-    params: Params | None = None, *, coulomb_velocity_scale: float = 1e-2, with_rotor_and_friction: bool = True
-) -> NewtonEuler:
-    """The reference recursion of the hybrid robot's equivalent serial chain (SPEC §2, §3).
-
-    Args:
-        params: parameter set (the reference set when ``None``); link bodies from
-            ``params.link(i)``, gravity ``[0, 0, −params.gravity]`` in frame 0.
-        coulomb_velocity_scale: ``v_s`` of the friction's smooth sign [m/s or rad/s].
-        with_rotor_and_friction: include ``params.rotor_inertia`` and the friction terms.
-    """
-    p = REFERENCE if params is None else params
-    links = [link for link in hybrid_dh_table(p) if link.joint != "fixed"]
-    bodies = [Body(*p.link(i)) for i in range(1, 6)]
-    extra: dict[str, Any] = {}
-    if with_rotor_and_friction:
-        extra = {"rotor_inertia": p.rotor_inertia, "viscous": p.viscous_friction, "coulomb": p.coulomb_friction}
-    return NewtonEuler(
-        links, bodies, [0.0, 0.0, -p.gravity], coulomb_velocity_scale=coulomb_velocity_scale, **extra
-    )

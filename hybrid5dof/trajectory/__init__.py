@@ -13,11 +13,19 @@ array([ 0. , -0.4, -1.825])
 
 from __future__ import annotations
 
-from .base import CartesianTrajectory, JointSample, TaskSample, Trajectory, as_times
-from .inverse import joint_from_task
+from ..machines.hybrid5dof.cartesian import CartesianTrajectory
+from ..machines.hybrid5dof.paths import ArcPath, LinePath, circle, line
+from ..machines.hybrid5dof.report_paths import (
+    LISSAJOUS_DURATION,
+    SADDLE_DURATION,
+    Lissajous,
+    Saddle,
+    lissajous,
+    saddle,
+)
+from ..machines.hybrid5dof.task_ik import joint_from_task
+from .base import JointSample, TaskSample, Trajectory, as_times
 from .joint import JointMove, quintic, trapezoidal
-from .paths import ArcPath, LinePath, circle, line
-from .report_paths import LISSAJOUS_DURATION, SADDLE_DURATION, Lissajous, Saddle, lissajous, saddle
 from .spline import SPLINE_KINDS, WaypointSpline, waypoint_spline
 from .timescaling import MIN_DURATION, PROFILES, TimeScaling, named_scaling, polynomial_scaling, trapezoidal_scaling
 

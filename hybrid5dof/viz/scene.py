@@ -28,7 +28,7 @@ from pinocchio.visualize.meshcat_visualizer import applyScalingOnHomegeneousTran
 
 from .._checks import as_vector
 from ..errors import InvalidInput, ViewerError
-from ..params import JOINT_NAMES, Params
+from ..machines.hybrid5dof.params import JOINT_NAMES, Params
 from ..robot import Robot
 from .recorder import offline_visualizer
 
@@ -53,7 +53,7 @@ def tree_configuration(q: Any, params: Params | None = None) -> Array:
         InvalidInput: ``q`` is not a finite 5-vector, or φ2 is within 1e-6 rad of ±90° or
             beyond: the rod is parallel to, or would pass, the screws.
     """
-    from ..loop_kinematics import tree_configuration as closed_tree_configuration
+    from ..machines.hybrid5dof.loop_kinematics import tree_configuration as closed_tree_configuration
 
     q = as_vector(q, 5, "q")
     if np.cos(q[1]) < 1e-6:  # at ±90° the loop cannot close; beyond it the rod would pass through the screws
@@ -88,13 +88,13 @@ class RobotScene:
 
     def __init__(self, robot: Robot | None = None, viewer: meshcat.Visualizer | None = None, *, root: str = "robot"):
         if robot is None:
-            from ..robot import load
+            from ..machines.hybrid5dof.serial import load
 
             robot = load()
         self.robot = robot
         self.hybrid = _is_hybrid(robot)
         if self.hybrid:
-            from ..robot import build_full_model
+            from ..machines.hybrid5dof.serial import build_full_model
 
             model, visual, _, _ = build_full_model(robot.params)
         else:

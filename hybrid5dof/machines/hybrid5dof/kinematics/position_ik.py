@@ -13,9 +13,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_batch, as_float_array
+from ...._checks import as_batch, as_float_array
+from ....errors import InvalidInput, UnreachablePose
 from .._resolve import resolve_params
-from ..errors import InvalidInput, UnreachablePose
 from ..params import Params
 from .inverse import _PERIODIC, _REACH_SLACK, _TWO_PI, describe_violation, snap_to_limits
 

@@ -15,8 +15,9 @@ import math
 
 import numpy as np
 
-from ..params import Params
-from .base import Array, CartesianTrajectory, TaskSample
+from ...trajectory.base import Array, TaskSample
+from .cartesian import CartesianTrajectory
+from .params import Params
 
 __all__ = ["LISSAJOUS_DURATION", "SADDLE_DURATION", "Lissajous", "Saddle", "lissajous", "saddle"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .errors import InvalidInput
+from ...errors import InvalidInput
 from .params import REFERENCE, Params
 
 __all__ = ["resolve_params"]

@@ -11,11 +11,12 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import as_finite_float, as_vector
-from ..errors import InvalidInput
-from ..params import Params
-from .base import Array, CartesianTrajectory, TaskSample
-from .timescaling import TimeScaling, named_scaling
+from ..._checks import as_finite_float, as_vector
+from ...errors import InvalidInput
+from ...trajectory.base import Array, TaskSample
+from ...trajectory.timescaling import TimeScaling, named_scaling
+from .cartesian import CartesianTrajectory
+from .params import Params
 
 __all__ = ["ArcPath", "LinePath", "circle", "line"]
 

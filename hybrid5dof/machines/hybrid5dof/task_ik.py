@@ -17,10 +17,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import SingularConfiguration, UnreachablePose
-from ..kinematics import inverse_position
-from ..params import Params
-from .base import JointSample, TaskSample
+from ...errors import SingularConfiguration, UnreachablePose
+from ...trajectory.base import JointSample, TaskSample
+from .kinematics import inverse_position
+from .params import Params
 
 __all__ = ["joint_from_task"]
 

@@ -16,9 +16,9 @@ from typing import Any, Literal, overload
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_finite_float, as_matrix, as_vector
+from ...._checks import as_finite_float, as_matrix, as_vector
+from ....errors import Hybrid5dofError, InvalidInput, UnreachablePose
 from .._resolve import resolve_params
-from ..errors import Hybrid5dofError, InvalidInput, UnreachablePose
 from ..params import JOINT_NAMES, Params
 from .forward import forward
 from .orientation import nearest_reachable_rotation, orientation_angles

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_batch
+from ...._checks import as_batch
 from .._resolve import resolve_params
 from ..params import Params
 

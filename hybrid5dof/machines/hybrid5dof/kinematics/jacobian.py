@@ -17,14 +17,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_batch, as_finite_float, as_vector
+from ...._checks import as_batch, as_finite_float, as_vector
+from ....errors import InvalidInput, UnreachablePose
 from .._resolve import resolve_params
-from ..errors import InvalidInput, UnreachablePose
 from ..params import Params
 from .forward import _R, forward
 
 if TYPE_CHECKING:  # pragma: no cover - typing only (robot.py imports Pinocchio)
-    from ..robot import Robot
+    from ....robot import Robot
 
 __all__ = [
     "TASK_ROWS",

@@ -1,0 +1,4 @@
+"""Old import path of :mod:`hybrid5dof.machines.hybrid5dof.kinematics` (re-exports only)."""
+
+from .machines.hybrid5dof.kinematics import *  # noqa: F403
+from .machines.hybrid5dof.kinematics import __all__  # noqa: F401
