@@ -1,8 +1,9 @@
 """Cost of one controller evaluation and of the DC-motor scenario (figures from one run).
 
-Run: ``.venv/bin/python benchmarks/bench_control.py`` (≈ 5 s). Prints µs per ``output`` call
-for each controller (the simulator calls it 4× per RK4 step), the ratio to one ABA call
-(the plant's share of a step), and the DC-motor scenario's wall time and metrics.
+Run: ``.venv/bin/python benchmarks/bench_control.py`` (≈ 5 s). Prints µs per ``compute`` call
+for each controller (what the simulator calls, 4× per RK4 step) and per checked ``output`` call
+(inputs and result checked around ``compute``), the ratio to one ABA call (the plant's share of
+a step), and the DC-motor scenario's wall time and metrics.
 """
 
 from __future__ import annotations
@@ -38,8 +39,10 @@ def main() -> None:
     ]
     for controller in controllers:
         x = controller.initial_state(q, v, reference)
-        cost = best_of(lambda c=controller, x=x: c.output(0.0, q, v, reference, x), repeat=3, number=10000)
-        print(f"{controller.name:>24}: {cost * 1e6:8.2f} µs per output()  ({cost / aba:5.1f}× ABA)")
+        bare = best_of(lambda c=controller, x=x: c.compute(0.0, q, v, reference, x), repeat=3, number=10000)
+        checked = best_of(lambda c=controller, x=x: c.output(0.0, q, v, reference, x), repeat=3, number=10000)
+        print(f"{controller.name:>24}: {bare * 1e6:8.2f} µs per compute() ({bare / aba:5.1f}× ABA), "
+              f"{checked * 1e6:8.2f} µs per checked output()")
     for prefilter in (False, True):
         start = time.perf_counter()
         response = pid_step_scenario(prefilter=prefilter, dt=1e-4)

@@ -2,9 +2,9 @@
 
 Prints, from one run:
 * RK4 (target ≥ 25× real time) and semi-implicit Euler (target ≥ 100×) with the toolkit's
-  ComputedTorque (the simulator's unchecked fast path), and with a duck-typed computed torque
-  written here on raw Pinocchio calls (the checked path every user controller without
-  ``_output_unchecked`` takes: one reference object per stage, no shortcut);
+  ComputedTorque, and with a computed torque written here as a user would, a
+  ``Controller`` subclass implementing only ``compute`` on raw Pinocchio calls (both go through
+  the same per-stage law: ``compute`` on a JointSample of the precomputed reference rows);
 * each against the time of the same number of bare Pinocchio calls (crba + nonLinearEffects for
   the control law and aba for the plant, once per stage; also rnea + aba, which is what the
   computed torque and the plant actually call), timed in alternation with the simulations and
@@ -28,29 +28,19 @@ from hybrid5dof.simulation import simulate
 REPEATS = 3
 
 
-class DuckComputedTorque:
-    """Computed torque straight on Pinocchio: τ = RNEA(q, v, a) = M a + C v + g, no input checks."""
+class UserComputedTorque(control.Controller):
+    """Computed torque straight on Pinocchio, as a user writes it: τ = RNEA(q, v, a) = M a + C v + g."""
 
-    n_states = 0
-    name = "duck-typed CT"
+    name = "user CT"
 
     def __init__(self, robot: hybrid5dof.Robot, kp: float = 25.0, kd: float = 10.0) -> None:
-        self.model, self.data = robot.model, robot.model.createData()
+        self.model, self.data, self.nv = robot.model, robot.model.createData(), robot.nv
         self.kp, self.kd = kp, kd
         self.empty = np.zeros(0)
 
-    def reset(self) -> None:
-        pass
-
-    def initial_state(self, q, v, reference):
-        return self.empty
-
-    def output(self, t, q, v, reference, x):
+    def compute(self, t, q, v, reference, x):
         a = reference.qdd + self.kd * (reference.qd - v) + self.kp * (reference.q - q)
         return pin.rnea(self.model, self.data, q, v, a), self.empty
-
-    def describe(self):
-        return {"name": self.name}
 
 
 def raw_pinocchio_time(robot: hybrid5dof.Robot, calls: int, *, rnea: bool = False) -> float:
@@ -80,7 +70,7 @@ def main() -> None:
           f"{'÷ crba+nle+aba':>15} {'÷ rnea+aba':>11} {'max |e|':>9}")
     for integrator, stages, target in (("rk4", 4, 25), ("semi-implicit-euler", 1, 100)):
         calls = stages * steps + 1
-        controllers = (control.ComputedTorque(robot), DuckComputedTorque(robot))
+        controllers = (control.ComputedTorque(robot), UserComputedTorque(robot))
         walls = {c.name: np.inf for c in controllers}
         raw = raw_rnea = np.inf
         errors = {}

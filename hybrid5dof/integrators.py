@@ -5,12 +5,11 @@ the whole machine's tree ``[q_tree, v_tree]``) followed by the controller's inte
 Everything is preallocated; Pinocchio is called directly on the arrays; no object is created
 per step apart from what the controller and Pinocchio return.
 
-The control law is a :data:`hybrid5dof.control.base.Law` ``law(t, i, q, v, qv, x)`` over
-reference arrays indexed by ``i`` (see :func:`hybrid5dof.control.base.controller_law`): the
-controller's unchecked fast path when it has one (the simulator checked every shape once
-before the run), else its checked ``output`` on per-sample reference objects. A serial plant under continuous control
-runs :func:`integrate`'s lean loop, which checks for divergence on the recorded states every
-:data:`CHECK_EVERY` steps instead of every step (same error, same time and component).
+The control law is a :data:`hybrid5dof.stage_law.Law` ``law(t, i, q, v, x)`` over reference
+arrays indexed by ``i`` (:func:`hybrid5dof.stage_law.stage_law`: the controller's ``compute``,
+checked once before the run). A serial plant under continuous control runs :func:`integrate`'s
+lean loop, which checks for divergence on the recorded states every :data:`CHECK_EVERY` steps
+instead of every step (same error, same time and component).
 """
 
 from __future__ import annotations
@@ -22,9 +21,9 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from .control.base import Law
 from .errors import InvalidInput, SimulationDiverged
 from .plants import ClosedLoopPlant, SerialPlant
+from .stage_law import Law
 
 __all__ = ["CHECK_EVERY", "INTEGRATORS", "ClosedLoopPlant", "Recorder", "SerialPlant", "divergence_hint", "integrate"]
 
@@ -75,13 +74,14 @@ def _nonfinite_row(plant: SerialPlant, record: Recorder, k: int, t: float, metho
 
     Needed for the last row only: a non-finite q̈ or τ at an earlier row makes the next state non-finite.
     """
-    for what, row in (("acceleration", record.qdd[k]), ("effort", record.tau[k])):
+    cause = {"effort": ", returned by the controller from a finite state", "acceleration": ""}
+    for what, row in (("effort", record.tau[k]), ("acceleration", record.qdd[k])):  # the cause first
         bad = np.flatnonzero(~np.isfinite(row))
         if bad.size:
             j = int(bad[0])
             return SimulationDiverged(
                 f"simulation diverged at t = {t:.6g} s: the {what} of {plant.joint_names[j]} = {float(row[j])} "
-                f"(non-finite) with integrator={method!r}; {divergence_hint(method)}"
+                f"(non-finite{cause[what]}) with integrator={method!r}; {divergence_hint(method)}"
             )
     return None
 
@@ -116,8 +116,8 @@ def integrate(
 
     Args:
         plant: the plant (:class:`SerialPlant` or :class:`ClosedLoopPlant`).
-        law: the control law ``law(t, i, q, v, qv, x) -> (tau, x_dot)``
-            (:func:`~hybrid5dof.control.base.controller_law`); reference row ``i = 2k`` (RK4) or
+        law: the control law ``law(t, i, q, v, x) -> (tau, x_dot)``
+            (:func:`~hybrid5dof.stage_law.stage_law`); reference row ``i = 2k`` (RK4) or
             ``k`` (Euler) is time ``k·dt``, RK4's odd rows are the half steps.
         y0: initial state ``[y_mech, x]``.
         dt: step [s].
@@ -155,7 +155,7 @@ def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_step
         return a[:n], a[n:ms], a[:ms], a[ms:]
 
     yq, yv, ymech, yx = views(y)
-    wq, wv, wmech, wx = views(work)
+    wq, wv, _, wx = views(work)
     kq, kv, _, kx = zip(*(views(k) for k in ks), strict=True)
     scratch = np.empty(n)
     states, accels, taus = record.states, record.qdd, record.tau
@@ -174,7 +174,7 @@ def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_step
             for k in range(n_steps + 1):
                 t = k * dt
                 i = 2 * k if rk4 else k
-                tau, x_dot = law(t, i, yq, yv, ymech, yx)
+                tau, x_dot = law(t, i, yq, yv, yx)
                 acc = aba(model, data, yq, yv, tau if effort is None else effort(t, yq, yv, tau))
                 states[k] = ymech
                 taus[k] = tau
@@ -205,14 +205,14 @@ def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_step
                     np.multiply(k1, half, out=work)
                     work += y
                     th = t + half
-                    tau, x_dot = law(th, i + 1, wq, wv, wmech, wx)
+                    tau, x_dot = law(th, i + 1, wq, wv, wx)
                     kq[1][:] = wv
                     kv[1][:] = aba(model, data, wq, wv, tau if effort is None else effort(th, wq, wv, tau))
                     if has_states:
                         kx[1][:] = x_dot
                     np.multiply(k2, half, out=work)
                     work += y
-                    tau, x_dot = law(th, i + 1, wq, wv, wmech, wx)
+                    tau, x_dot = law(th, i + 1, wq, wv, wx)
                     kq[2][:] = wv
                     kv[2][:] = aba(model, data, wq, wv, tau if effort is None else effort(th, wq, wv, tau))
                     if has_states:
@@ -220,7 +220,7 @@ def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_step
                     np.multiply(k3, dt, out=work)
                     work += y
                     tn = t + dt
-                    tau, x_dot = law(tn, i + 2, wq, wv, wmech, wx)
+                    tau, x_dot = law(tn, i + 2, wq, wv, wx)
                     kq[3][:] = wv
                     kv[3][:] = aba(model, data, wq, wv, tau if effort is None else effort(tn, wq, wv, tau))
                     if has_states:
@@ -264,13 +264,12 @@ def _integrate_general(plant: SerialPlant, law: Law, y0: Array, dt: float, n_ste
     sampled = hold_every > 0
     period = hold_every * dt
     has_states = y.size > ms
-    serial = type(plant) is SerialPlant
 
     def stage(t: float, i: int, state: Array, out: Array, control: bool) -> Array:
         mech = state[:ms]
         if control:
             q, v = measure(mech)
-            command, x_dot = law(t, i, q, v, mech if serial else np.concatenate([q, v]), state[ms:])
+            command, x_dot = law(t, i, q, v, state[ms:])
             tau[:] = command  # copied at once: the law may hand out a buffer it reuses
             if has_states:
                 out[ms:] = x_dot

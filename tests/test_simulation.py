@@ -10,20 +10,21 @@ import pytest
 import hybrid5dof
 from hybrid5dof import control, trajectory
 from hybrid5dof.errors import InfeasibleTrajectory, InvalidInput, SimulationDiverged
-from hybrid5dof.simulation import mass_perturbed, simulate
+from hybrid5dof.machines.hybrid5dof import mass_perturbed
+from hybrid5dof.simulation import simulate
 
 Q_START = np.array([0.3, 0.2, 0.5, 0.1, -0.2])
 Q_END = np.array([0.6, -0.3, 0.8, 0.7, 0.4])
 
 
-class PlainPD:
+class PlainPD(control.Controller):
     """Test-side controller: joint PD around the reference plus the model's gravity (nonlinear loop)."""
 
     n_states = 0
     name = "test PD"
 
     def __init__(self, robot: hybrid5dof.Robot, kp: np.ndarray, kd: np.ndarray) -> None:
-        self.robot, self.kp, self.kd = robot, kp, kd
+        self.robot, self.kp, self.kd, self.nv = robot, kp, kd, robot.nv
 
     def reset(self) -> None:
         pass
@@ -31,7 +32,7 @@ class PlainPD:
     def initial_state(self, q, v, reference):
         return np.zeros(0)
 
-    def output(self, t, q, v, reference, x):
+    def compute(self, t, q, v, reference, x):
         tau = self.kp * (reference.q - q) + self.kd * (reference.qd - v) + self.robot.gravity(q)
         return tau, np.zeros(0)
 
@@ -52,8 +53,8 @@ class IntegralPD(PlainPD):
     def initial_state(self, q, v, reference):
         return np.zeros(self.n_states)
 
-    def output(self, t, q, v, reference, x):
-        tau, _ = super().output(t, q, v, reference, x)
+    def compute(self, t, q, v, reference, x):
+        tau, _ = super().compute(t, q, v, reference, x)
         return tau + self.ki * x, reference.q - q
 
 
@@ -172,7 +173,7 @@ def test_closed_loop_plant_matches_the_serial_one_with_light_nuts(params):
 # -- rejections ----------------------------------------------------------------------------
 def test_infeasible_lissajous_is_refused_naming_joint_2(robot):
     with pytest.raises(InfeasibleTrajectory, match=r"(?s)(phi2|joint 2).*(0\.925|53)"):
-        simulate(robot, trajectory.lissajous(), control.ComputedTorque(robot), 1e-3, duration=0.2)
+        simulate(robot, trajectory.lissajous(), control.ComputedTorque(robot), 1e-3, duration=0.3)
 
 
 def test_allow_limit_violations_runs_the_lissajous(robot):
@@ -245,13 +246,13 @@ def test_screw_records_and_tool_poses(robot, params):
 
 
 # -- what a duck-typed controller or a disturbance returns is checked --------------------------
-class ReturnsThis:
+class ReturnsThis(control.Controller):
     """Test-side duck controller returning gravity-holding efforts, or what ``out(t, q)`` gives."""
 
     name = "probe"
 
     def __init__(self, robot, out=None, x_dot=None, n_states: int = 0) -> None:
-        self.robot, self.out, self.n_states = robot, out, n_states
+        self.robot, self.out, self.n_states, self.nv = robot, out, n_states, robot.nv
         self.x_dot = np.zeros(n_states) if x_dot is None else x_dot
 
     def reset(self) -> None:
@@ -260,7 +261,7 @@ class ReturnsThis:
     def initial_state(self, q, v, reference):
         return np.zeros(self.n_states)
 
-    def output(self, t, q, v, reference, x):
+    def compute(self, t, q, v, reference, x):
         tau = self.robot.gravity(q) if self.out is None else self.out(t, q)
         return tau, self.x_dot
 
@@ -273,19 +274,31 @@ HOLD = trajectory.quintic(Q_START, Q_START, 0.05)
     ("kwargs", "message"),
     [
         # a (1,) or scalar x_dot used to broadcast into all 3 states without a word
-        ({"x_dot": np.ones(1), "n_states": 3}, r"x_dot returned by the probe's output.*must have shape \(3,\), "
+        ({"x_dot": np.ones(1), "n_states": 3}, r"x_dot returned by the probe's compute.*must have shape \(3,\), "
                                                r"got shape \(1,\)"),
         ({"x_dot": 1.0, "n_states": 3}, r"x_dot .* must have shape \(3,\), got shape \(\)"),
-        ({"out": lambda t, q: 1.0}, r"at t = 0 s: tau returned by the probe's output.*shape \(5,\), got shape \(\)"),
-        ({"out": lambda t, q: np.ones(3)}, r"tau returned by the probe's output.*shape \(5,\), got shape \(3,\)"),
-        ({"out": lambda t, q: np.full(5, np.nan if t > 0.0495 else 0.0)}, r"at t = 0.05 s: tau .* must be finite"),
+        ({"out": lambda t, q: 1.0}, r"at t = 0 s: tau returned by the probe's compute.*shape \(5,\), got shape \(\)"),
+        ({"out": lambda t, q: np.ones(3)}, r"tau returned by the probe's compute.*shape \(5,\), got shape \(3,\)"),
+        ({"out": lambda t, q: np.full(5, np.nan)}, r"at t = 0 s: tau .* must be finite"),
     ],
 )
-def test_a_duck_controllers_bad_output_is_refused_naming_it(robot, integrator, kwargs, message):
+def test_a_controllers_bad_result_is_refused_naming_it(robot, integrator, kwargs, message):
+    # the simulator checks the first result, at the start state, then calls compute unchecked
     with pytest.raises(InvalidInput, match=message):
         simulate(robot, HOLD, ReturnsThis(robot, **kwargs), 1e-3, integrator=integrator)
     with pytest.raises(InvalidInput, match=message):  # the sampled (general) loop too
         simulate(robot, HOLD, ReturnsThis(robot, **kwargs), 1e-3, integrator=integrator, control_period=2e-3)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "semi-implicit-euler"])
+@pytest.mark.parametrize("control_period", [None, 2e-3])
+def test_a_controller_turning_non_finite_later_is_a_divergence_naming_the_effort(robot, integrator, control_period):
+    # Euler records the effort at t = 0.05 s; RK4's last stage of the step to 0.05 s poisons that state
+    late_nan = ReturnsThis(robot, out=lambda t, q: np.full(5, np.nan if t > 0.0495 else 0.0))
+    cause = (r"phi1 velocity = nan" if integrator == "rk4" and control_period is None else
+             r"the effort of phi1 = nan \(non-finite, returned by the controller from a finite state\)")
+    with pytest.raises(SimulationDiverged, match=r"at t = 0.05 s: " + cause):
+        simulate(robot, HOLD, late_nan, 1e-3, integrator=integrator, control_period=control_period)
 
 
 @pytest.mark.parametrize("integrator", ["rk4", "semi-implicit-euler"])
@@ -313,7 +326,8 @@ def test_an_overflowing_last_acceleration_is_a_divergence_not_a_nan_in_the_histo
     [
         ((None, HOLD, "ct"), r"robot \(a hybrid5dof.Robot\) must have model, .*; NoneType None has no model"),
         (("robot", None, "ct"), r"trajectory must have joint, duration, name; NoneType None has no joint"),
-        (("robot", HOLD, None), r"controller must have output, initial_state, reset; NoneType None has no output"),
+        (("robot", HOLD, None), r"controller must be a hybrid5dof.control.Controller \(subclass it and implement "
+                                r"compute\(t, q, v, reference, x\) -> \(tau, x_dot\)\); got NoneType None"),
     ],
 )
 def test_wrong_objects_are_refused_naming_the_argument(robot, arguments, message):
@@ -346,7 +360,7 @@ class ClockStates(ReturnsThis):
     def initial_state(self, q, v, reference):
         return np.array([0.0, 1.0])
 
-    def output(self, t, q, v, reference, x):
+    def compute(self, t, q, v, reference, x):
         tau = self.robot.gravity(q)
         tau[3:] += x
         return tau, np.array([t**3, -self.decay * x[1]])

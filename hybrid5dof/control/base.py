@@ -1,26 +1,30 @@
 """The :class:`Controller` interface shared by every joint-space controller, and gain checks.
 
-A controller is a (possibly dynamic) map from the *measured* joint state and the reference
-to joint efforts. Internal continuous states (integrators, filters, motor currents) are owned
-by the simulator, which integrates ``x_dot`` together with the robot; :meth:`Controller.output`
-is therefore pure in ``(t, q, v, reference, x)`` and may be called at any sub-step.
+A controller is a (possibly dynamic) map from the *measured* joint state and the reference to
+joint efforts. A subclass implements **one** method, :meth:`Controller.compute`::
 
-``reference`` is any object with attributes ``q``, ``qd``, ``qdd`` (each shape (nv,)), e.g.
-``hybrid5dof.trajectory.JointSample``. Units follow the joints: m, m/s, m/s² for prismatic
-joints, rad, rad/s, rad/s² for revolute ones; efforts in N or N·m.
+    compute(t, q, v, reference, x) -> (tau, x_dot)
 
-Unchecked fast path (for the simulator's inner loop): :meth:`Controller.output` validates its
-inputs and then calls :meth:`Controller._output_unchecked`, the bare law on float64 arrays.
-:meth:`Controller._simulation_law` turns the law into a :data:`Law` over reference arrays
-precomputed once, ``law(t, i, q, v, qv, x)`` with ``i`` the row of the reference arrays; the
-simulator validates the shapes once before the run and calls it at every stage.
-:func:`simulation_law` returns that law only when it is consistent with the controller's
-``output`` (a subclass overriding ``output`` alone keeps the checked path).
+with ``t`` the time [s], ``q``, ``v`` the measured joint positions and velocities (nv,),
+``reference`` an object with ``.q``, ``.qd``, ``.qdd`` (each (nv,), e.g. a
+:class:`hybrid5dof.trajectory.JointSample`), ``x`` the controller's internal state
+(n_states,); it returns the efforts ``tau`` (nv,) [N or N·m per joint] and ``dx/dt``
+(n_states,). Units follow the joints: m, m/s, m/s² for prismatic joints, rad, rad/s, rad/s² for
+revolute ones.
+
+Internal continuous states (integrators, filters, motor currents) are owned by the simulator,
+which integrates ``x_dot`` together with the robot, so ``compute`` must be pure in
+``(t, q, v, reference, x)``: it may be called at any integrator stage, in any order.
+
+``compute`` receives float64 arrays of the right shapes, all finite, and does no checks;
+:meth:`Controller.output` is the checked entry for callers (inputs converted and checked, the
+result's shapes checked, errors naming the controller). ``output`` is not an extension point:
+a subclass that overrides it is refused at class creation.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import abc
 from typing import Any, Protocol
 
 import numpy as np
@@ -28,27 +32,21 @@ from numpy.typing import NDArray
 
 from ..dynamics import fast_vector
 from ..errors import InvalidInput
+from ..trajectory import JointSample
 
 __all__ = [
     "Controller",
-    "Law",
     "ReferenceLike",
     "as_flag",
     "as_gain",
+    "check_output",
     "check_reference",
-    "controller_law",
     "model_friction",
     "plain_gain",
     "robot_size",
-    "simulation_law",
 ]
 
 Array = NDArray[np.float64]
-
-#: ``law(t, i, q, v, qv, x) -> (tau, x_dot)``: the control law at time ``t`` [s] on reference row
-#: ``i``, measured ``q``, ``v`` (nv,), their concatenation ``qv`` (2 nv,) and the state ``x``; no
-#: input checks; ``tau`` may be a buffer the law reuses at its next call.
-Law = Callable[[float, int, Array, Array, Array, Array], tuple[Array, Array]]
 
 
 class ReferenceLike(Protocol):
@@ -127,14 +125,37 @@ def check_reference(reference: Any, size: int) -> tuple[Array, Array, Array]:
     return fields[0], fields[1], fields[2]
 
 
-class Controller:
-    """Base class of the joint-space controllers.
+def check_output(controller: Controller, result: Any, t: float) -> tuple[Array, Array]:
+    """``result`` of ``controller.compute`` at time ``t`` [s] as finite ``(tau (nv,), x_dot (n_states,))``.
 
-    Subclasses set :attr:`name` and :attr:`n_states` and implement :meth:`output`
-    (and :meth:`initial_state` when ``n_states > 0``).
+    Raises:
+        InvalidInput: not a pair, or an entry of the wrong shape or not finite; the message names
+            the controller, the returned value's shape and the expected one.
+    """
+    where = f"the {controller.name}'s compute(t, q, v, reference, x)"
+    try:
+        tau, x_dot = result
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"at t = {t:.6g} s: {where} must return a pair (tau, x_dot), got {result!r:.80}") from exc
+    n_states = int(controller.n_states)
+    try:
+        tau = fast_vector(tau, (controller.nv,), f"tau returned by {where} (one effort per joint)")
+        x_dot = fast_vector(x_dot, (n_states,), f"x_dot returned by {where} (n_states = {n_states})")
+    except InvalidInput as exc:
+        raise InvalidInput(f"at t = {t:.6g} s: {exc}") from exc
+    return tau, x_dot
+
+
+class Controller(abc.ABC):
+    """Base class of the joint-space controllers: subclass it and implement :meth:`compute`.
+
+    Set :attr:`nv` (and :attr:`n_states` with :meth:`initial_state` for a dynamic controller) in
+    ``__init__``. The other methods have working defaults; override them only when the
+    controller needs it (:meth:`describe` for reports, :attr:`fastest_rate` for a stiff
+    controller, :meth:`plant_for` / :meth:`check_plant` for a controller that models actuators).
 
     Attributes:
-        name: a short human-readable name (used in plots and reports).
+        name: a short human-readable name (used in plots, reports and error messages).
         n_states: number of internal continuous states the simulator integrates.
         nv: number of joints the controller drives.
     """
@@ -143,21 +164,31 @@ class Controller:
     n_states: int = 0
     nv: int = 0
 
-    def reset(self) -> None:
-        """Forget any cached data (the controllers here keep none: their state is ``x``)."""
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "output" in vars(cls):
+            # the simulator calls compute, never output: an overridden output would be skipped silently
+            raise TypeError(f"{cls.__name__} overrides Controller.output; implement compute(t, q, v, reference, x) "
+                            "instead (output is the checked entry around it, not an extension point)")
 
-    def initial_state(self, q: Any, v: Any, reference: Any) -> Array:
-        """Internal state at the start time, shape (n_states,).
+    @abc.abstractmethod
+    def compute(self, t: float, q: Array, v: Array, reference: Any, x: Array) -> tuple[Array, Array]:
+        """Joint efforts and the internal state derivative (no input checks; pure).
 
         Args:
-            q: measured joint positions at t0, shape (nv,).
-            v: measured joint velocities at t0, shape (nv,).
-            reference: the reference sample at t0.
+            t: time [s].
+            q: measured joint positions, float64 (nv,), finite.
+            v: measured joint velocities, float64 (nv,), finite.
+            reference: the reference at ``t``: ``.q``, ``.qd``, ``.qdd``, float64 (nv,) each.
+            x: internal state, float64 (n_states,).
+
+        Returns:
+            ``(tau, x_dot)``: efforts, shape (nv,) [N or N·m], and dx/dt, shape (n_states,).
+            ``tau`` may be a buffer the controller reuses at its next call (callers copy it).
         """
-        return np.zeros(self.n_states)
 
     def output(self, t: float, q: Any, v: Any, reference: Any, x: Any) -> tuple[Array, Array]:
-        """Joint efforts and the internal state derivative.
+        """:meth:`compute` with every input and the result checked (the entry for callers).
 
         Args:
             t: time [s].
@@ -167,37 +198,29 @@ class Controller:
             x: internal state, shape (n_states,).
 
         Returns:
-            ``(tau, x_dot)``: efforts, shape (nv,) [N or N·m], and dx/dt, shape (n_states,).
+            ``(tau, x_dot)``: efforts (nv,) [N or N·m] and dx/dt (n_states,), finite.
 
         Raises:
-            InvalidInput: a measurement, the state or the reference has the wrong shape or is not finite.
+            InvalidInput: an input has the wrong shape or is not finite, or ``compute`` returned
+                something else than finite arrays of those shapes (the message names the controller).
         """
         q, v = self.check_measurement(q, v)
         x = self.check_state(x)
-        qd, qd_dot, qd_ddot = check_reference(reference, self.nv)
-        return self._output_unchecked(t, q, v, qd, qd_dot, qd_ddot, x)
+        sample = JointSample(*check_reference(reference, self.nv))
+        return check_output(self, self.compute(t, q, v, sample, x), t)
 
-    def _output_unchecked(
-        self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
-    ) -> tuple[Array, Array]:
-        """:meth:`output` without input checks: float64 arrays of the right shapes, all finite.
+    def reset(self) -> None:  # noqa: B027 - an optional hook, empty by default
+        """Forget any cached data (the controllers here keep none: their state is ``x``)."""
 
-        Subclasses implement it; :meth:`output` is the checks + this, so both give the same bits.
+    def initial_state(self, q: Any, v: Any, reference: Any) -> Array:
+        """Internal state at the start time, shape (n_states,) (zeros by default).
+
+        Args:
+            q: measured joint positions at t0, shape (nv,).
+            v: measured joint velocities at t0, shape (nv,).
+            reference: the reference sample at t0.
         """
-        raise NotImplementedError
-
-    def _simulation_law(self, q_ref: Array, qd_ref: Array, qdd_ref: Array) -> Law:
-        """The unchecked law over reference arrays (M, nv), row ``i`` at each call.
-
-        Subclasses may override it to precompute from the whole reference (same results as
-        :meth:`_output_unchecked`); this default indexes the rows and calls it.
-        """
-        unchecked = self._output_unchecked
-
-        def law(t: float, i: int, q: Array, v: Array, qv: Array, x: Array) -> tuple[Array, Array]:
-            return unchecked(t, q, v, q_ref[i], qd_ref[i], qdd_ref[i], x)
-
-        return law
+        return np.zeros(self.n_states)
 
     def describe(self) -> dict[str, Any]:
         """The controller's name and gains as plain Python values (for logs and reports)."""
@@ -221,7 +244,7 @@ class Controller:
         """
         return robot
 
-    def check_plant(self, plant: Any) -> None:
+    def check_plant(self, plant: Any) -> None:  # noqa: B027 - an optional hook: any plant by default
         """Raise :class:`InvalidInput` if ``plant`` cannot be driven by this controller (default: any can)."""
 
     def check_state(self, x: Any) -> Array:
@@ -239,76 +262,6 @@ class Controller:
         return f"{type(self).__name__}({gains})"
 
 
-def _defining_class(cls: type, attribute: str) -> int:
-    """Position in ``cls.__mro__`` of the first class defining ``attribute`` (len(mro) if none)."""
-    for position, klass in enumerate(cls.__mro__):
-        if attribute in vars(klass):
-            return position
-    return len(cls.__mro__)
-
-
-def simulation_law(controller: Any, q_ref: Array, qd_ref: Array, qdd_ref: Array) -> Law | None:
-    """The controller's unchecked :data:`Law` over the reference arrays, or ``None`` if it has none.
-
-    ``None`` for duck-typed controllers, and whenever the unchecked path could differ from
-    ``output``: the class that provides ``output`` must also provide (or inherit from a subclass)
-    ``_output_unchecked``; a specialised ``_simulation_law`` is used only if it is defined at or
-    below the class that provides ``_output_unchecked``.
-
-    Args:
-        controller: any controller.
-        q_ref, qd_ref, qdd_ref: reference rows, float64 arrays (M, nv), finite (checked by the caller).
-    """
-    if not isinstance(controller, Controller):
-        return None
-    cls = type(controller)
-    unchecked_at = _defining_class(cls, "_output_unchecked")
-    if unchecked_at > _defining_class(cls, "output") or cls.__mro__[unchecked_at] is Controller:
-        return None
-    if _defining_class(cls, "_simulation_law") > unchecked_at:
-        return Controller._simulation_law(controller, q_ref, qd_ref, qdd_ref)
-    return controller._simulation_law(q_ref, qd_ref, qdd_ref)
-
-
-def controller_law(controller: Any, q_ref: Array, qd_ref: Array, qdd_ref: Array,
-                   make_sample: Callable[[Array, Array, Array], Any]) -> tuple[Law, bool]:
-    """The control law over reference rows, and whether it is the unchecked fast path.
-
-    Args:
-        controller: a :class:`hybrid5dof.control.Controller` or any object with ``output``.
-        q_ref, qd_ref, qdd_ref: reference rows, finite float64 arrays (M, nv).
-        make_sample: ``make_sample(q, qd, qdd)`` builds the reference object ``output`` receives
-            (used only without a fast path).
-    """
-    law = simulation_law(controller, q_ref, qd_ref, qdd_ref)
-    if law is not None:
-        return law, True
-    samples = [make_sample(q, qd, qdd) for q, qd, qdd in zip(q_ref, qd_ref, qdd_ref, strict=True)]
-    output = controller.output
-    # a duck-typed controller's results are checked at every call: a scalar or (1,) x_dot would
-    # otherwise broadcast silently into the state, a wrong tau fail deep inside Pinocchio
-    name = getattr(controller, "name", type(controller).__name__)
-    tau_shape, x_shape = (q_ref.shape[1],), (int(getattr(controller, "n_states", 0)),)
-    tau_name = f"tau returned by the {name}'s output(t, q, v, reference, x) (one effort per joint)"
-    stateful = x_shape[0] > 0
-    x_name = f"x_dot returned by the {name}'s output(t, q, v, reference, x) (n_states = {x_shape[0]})"
-
-    def checked_law(t: float, i: int, q: Array, v: Array, qv: Array, x: Array) -> tuple[Array, Array]:
-        result = output(t, q, v, samples[i], x)
-        try:
-            tau, x_dot = result
-        except (TypeError, ValueError) as exc:
-            raise InvalidInput(f"the {name}'s output(t, q, v, reference, x) must return a pair (tau, x_dot), "
-                               f"got {result!r}") from exc
-        try:
-            # with no states x_dot is never read: only tau needs the check
-            return fast_vector(tau, tau_shape, tau_name), (fast_vector(x_dot, x_shape, x_name) if stateful else x_dot)
-        except InvalidInput as exc:
-            raise InvalidInput(f"at t = {t:.6g} s: {exc}") from exc
-
-    return checked_law, False
-
-
 def plain_gain(gain: Array) -> float | list[float]:
     """A gain for :meth:`Controller.describe`: one float when all joints share it, else a list."""
     if np.all(gain == gain[0]):
@@ -319,8 +272,7 @@ def plain_gain(gain: Array) -> float | list[float]:
 def model_friction(robot: Any, v: Array) -> Array:
     """Joint friction efforts the controller's model believes in at velocity ``v``, shape (nv,).
 
-    ``robot.friction_torque(v)`` (viscous + smooth Coulomb, from ``params`` for the hybrid
-    robot) when the model has one, zeros otherwise.
+    ``robot.friction_torque(v)`` (viscous + smooth Coulomb) when the model has one, zeros otherwise.
     """
     friction_torque = getattr(robot, "friction_torque", None)
     if friction_torque is None:

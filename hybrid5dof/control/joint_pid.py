@@ -220,11 +220,9 @@ class IndependentJointPID(Controller):
         r_dot = np.zeros(0) if r_f is None else p.prefilter_pole * (target - r_f)
         return voltage, error, p.N * (error - x_d), r_dot
 
-    def _output_unchecked(
-        self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
-    ) -> tuple[Array, Array]:
+    def compute(self, t: float, q: Array, v: Array, reference: Any, x: Array) -> tuple[Array, Array]:
         """Joint efforts ``G Km i`` [N or N·m] and dx/dt, shapes (nv,), (n_states,)."""
-        voltage, error, xd_dot, r_dot = self._voltage_terms(q, q_ref, x)
+        voltage, error, xd_dot, r_dot = self._voltage_terms(q, reference.q, x)
         current = self._split(x)[2]
         m = self.motor
         i_dot = (voltage - m.Ra * current - m.Kb * self.gear * v) / m.La

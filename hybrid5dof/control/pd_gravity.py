@@ -40,11 +40,9 @@ class PDGravity(Controller):
         self.kd = as_gain(kd, self.nv, "kd")
         self.name = "PD + gravity"
 
-    def _output_unchecked(
-        self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
-    ) -> tuple[Array, Array]:
+    def compute(self, t: float, q: Array, v: Array, reference: Any, x: Array) -> tuple[Array, Array]:
         """Efforts ``Kp e + Kd ė + g(q)``, shape (nv,)."""
-        tau = self.kp * (q_ref - q) + self.kd * (qd_ref - v) + self.robot.gravity(q)
+        tau = self.kp * (reference.q - q) + self.kd * (reference.qd - v) + self.robot.gravity(q)
         return tau, np.zeros(0)
 
     def describe(self) -> dict[str, Any]:

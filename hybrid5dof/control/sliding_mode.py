@@ -78,11 +78,9 @@ class SlidingMode(Controller):
         qd, qd_dot, _ = check_reference(reference, self.nv)
         return (v - qd_dot) + self.lam * (q - qd)
 
-    def _output_unchecked(
-        self, t: float, q: Array, v: Array, q_ref: Array, qd_ref: Array, qdd_ref: Array, x: Array
-    ) -> tuple[Array, Array]:
+    def compute(self, t: float, q: Array, v: Array, reference: Any, x: Array) -> tuple[Array, Array]:
         """Efforts of the Slotine–Li law with the boundary-layer switching term, shape (nv,)."""
-        qd, qd_dot, qd_ddot = q_ref, qd_ref, qdd_ref
+        qd, qd_dot, qd_ddot = reference.q, reference.qd, reference.qdd
         e, e_dot = q - qd, v - qd_dot
         s = e_dot + self.lam * e
         vr = qd_dot - self.lam * e
