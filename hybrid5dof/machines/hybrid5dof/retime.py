@@ -1,0 +1,140 @@
+"""Time-optimal retiming of a path of the hybrid machine within its joint and drive limits.
+
+:func:`retime_machine` keeps the path and finds the fastest rest-to-rest timing (TOPP-RA, via
+:func:`hybrid5dof.retime.retime`) within
+
+* the joint velocity ratings (``params.velocity_limits``) and acceleration ratings
+  (``params.drives.acceleration_limits``);
+* per motor: the amplifier current limit (or the continuous current with ``thermal=True``), the
+  steady-state voltage limit ``|R i + Ke ω| ≤ V_max``, the maximum speed, and the screw force
+  (or gearbox output torque) limit — through the drive model and the closed-loop machine's
+  inverse dynamics with the drives' reflected inertia (:class:`DriveConstraint`).
+
+The solver enforces the limits at its grid points; the result is then checked on a dense time grid
+with the machine's own inverse dynamics (:func:`limit_utilisation`, independent of the solver's
+coefficients) and slowed down uniformly until every ratio is ≤ 1.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ...retime import RetimedTrajectory, retime, uniformly_slowed
+from ...trajectory.base import Trajectory
+from .actuators import HybridActuators, actuator_loads, drive_plant_params, utilisation
+from .params import Params
+
+__all__ = ["INSTANT_KINDS", "DriveConstraint", "limit_utilisation", "retime_machine"]
+
+Array = NDArray[np.float64]
+
+#: The ratios a retimed motion keeps ≤ 1 (``rms_torque`` too with ``thermal=True``).
+INSTANT_KINDS = ("voltage", "current", "speed", "screw_force", "joint_velocity", "joint_acceleration")
+
+
+class DriveConstraint:
+    """The five drives' current, voltage, speed and screw-force limits as a :class:`hybrid5dof.retime.PathConstraint`.
+
+    Along the path, with ``w = A s̈ + B ṡ² + C`` the actuator efforts of the closed-loop machine
+    (``A = E(q, 0, q') − g``, ``B = E(q, q', q'') − g``, ``C = g``, ``E`` its frictionless inverse
+    dynamics in serial coordinates mapped by virtual work): current ``i = (w/(η G) + f(ω))/Kt``,
+    voltage ``R i + Ke ω``, nut load ``w − J_r ü`` (``ü = u' s̈ + u'' ṡ²``). The friction ``f`` and
+    back-EMF ``Ke ω`` (``ω = G u' ṡ``) are evaluated at the guess of ``ṡ``.
+
+    Args:
+        params: the machine with its drives. thermal: limit the current to the continuous rating.
+    """
+
+    def __init__(self, params: Params, *, thermal: bool = False) -> None:
+        from .closed_loop import load_closed_loop
+
+        self.params = params
+        self.drives = params.drives.bank()
+        self.actuators = HybridActuators(params)
+        self.view = load_closed_loop(drive_plant_params(params)).serial_model()
+        self.thermal = bool(thermal)
+
+    def coefficients(self, s: Array, q: Array, qs: Array, qss: Array, sd_guess: Array) -> tuple[Array, ...]:
+        """``(a, b, c, lower, upper, sd_max)``: rows [current (5), voltage (5), load (5)] per path point."""
+        d, act, view = self.drives, self.actuators, self.view
+        zero = np.zeros(5)
+        n = s.size
+        A, B, C = np.empty((n, 5)), np.empty((n, 5)), np.empty((n, 5))
+        for k in range(n):
+            g = view.equivalent_efforts(q[k], zero, zero)
+            fr = view.friction.torque(qs[k] * sd_guess[k]) if not view.friction.is_zero else zero
+            A[k] = act.actuator_efforts(q[k], view.equivalent_efforts(q[k], zero, qs[k]) - g)
+            B[k] = act.actuator_efforts(q[k], view.equivalent_efforts(q[k], qs[k], qss[k]) - g)
+            C[k] = act.actuator_efforts(q[k], g + fr)
+        _, us, uss = act.actuator_reference(q, qs, qss)
+        omega = d.ratio * us * sd_guess[:, None]
+        scale = 1.0 / (d.efficiency * d.ratio * d.torque_constant)
+        a_i, b_i = A * scale, B * scale
+        c_i = C * scale + d.friction_torque(omega) / d.torque_constant
+        current_limit = d.continuous_current if self.thermal else d.current_limit
+        a = np.hstack([a_i, d.resistance * a_i, A - d.reflected_inertia * us])
+        b = np.hstack([b_i, d.resistance * b_i, B - d.reflected_inertia * uss])
+        c = np.hstack([c_i, d.resistance * c_i + d.emf_constant * omega, C])
+        upper = np.concatenate([current_limit, d.voltage_limit, d.effort_limit])
+        rate = np.abs(d.ratio * us)
+        sd_max = np.min(np.where(rate > 0.0, d.max_speed / np.where(rate > 0.0, rate, 1.0), np.inf), axis=1)
+        return a, b, c, -upper, upper, sd_max
+
+
+def limit_utilisation(trajectory: Trajectory, params: Params, *, samples: int = 2000, thermal: bool = False,
+                      loop: Any = None) -> dict[str, Any]:
+    """Every ratio of need to limit along ``trajectory``, sampled at ``samples + 1`` evenly spaced times.
+
+    Computed from the trajectory's own ``q, q̇, q̈`` with the closed-loop machine's inverse dynamics
+    (:func:`~.actuators.actuator_loads`): independent of how the timing was found.
+
+    Returns:
+        ``{"per_motor": {kind: [5 ratios]}, "joint_velocity": [5], "joint_acceleration": [5],
+        "worst": float}``; ``worst`` is the largest of :data:`INSTANT_KINDS` (and ``rms_torque``
+        with ``thermal``).
+    """
+    times = np.linspace(0.0, trajectory.duration, samples + 1)
+    q, qd, qdd = (np.atleast_2d(x) for x in trajectory.joint(times))
+    loads = actuator_loads(params, times, q, qd, qdd, loop=loop)
+    motors = utilisation(loads, params.drives.bank())
+    joint_v = np.max(np.abs(qd), axis=0) / np.asarray(params.velocity_limits)
+    joint_a = np.max(np.abs(qdd), axis=0) / np.asarray(params.drives.acceleration_limits)
+    kinds = [motors[k] for k in INSTANT_KINDS[:4]] + [joint_v, joint_a] + ([motors["rms_torque"]] if thermal else [])
+    return {"per_motor": {k: v.tolist() for k, v in motors.items()}, "joint_velocity": joint_v.tolist(),
+            "joint_acceleration": joint_a.tolist(), "worst": float(max(np.max(x) for x in kinds))}
+
+
+def retime_machine(trajectory: Trajectory, params: Params, *, grid_points: int = 400, iterations: int = 4,
+                   thermal: bool = False, samples: int = 2000) -> tuple[RetimedTrajectory, dict[str, Any]]:
+    """The fastest timing of ``trajectory``'s path within every joint and drive limit, and its utilisation.
+
+    Returns:
+        ``(retimed, utilisation)``: the retimed trajectory (after the uniform slow-down that makes
+        the dense check pass) and :func:`limit_utilisation` of it plus ``"slowdown"`` (≥ 1).
+
+    Raises:
+        InfeasibleTrajectory: no timing meets the limits.
+    """
+    from .closed_loop import load_closed_loop
+
+    constraint = DriveConstraint(params, thermal=thermal)
+    retimed = retime(trajectory, velocity_limits=params.velocity_limits,
+                     acceleration_limits=params.drives.acceleration_limits, constraints=[constraint],
+                     grid_points=grid_points, iterations=iterations)
+    loop = load_closed_loop(drive_plant_params(params))
+    report = limit_utilisation(retimed, params, samples=samples, thermal=thermal, loop=loop)
+    factor = 1.0
+    for _ in range(12):  # each pass: speed terms scale 1/k, inertial ones 1/k²; a few passes settle it
+        if report["worst"] <= 1.0:
+            break
+        factor *= float(report["worst"]) ** 0.5 * 1.002
+        candidate = uniformly_slowed(retimed, factor)
+        assert isinstance(candidate, RetimedTrajectory)
+        report = limit_utilisation(candidate, params, samples=samples, thermal=thermal, loop=loop)
+    final = uniformly_slowed(retimed, factor) if factor > 1.0 else retimed
+    assert isinstance(final, RetimedTrajectory)
+    report["slowdown"] = factor
+    return final, report
