@@ -1,0 +1,89 @@
+"""The compiled simulation backend the hybrid machine offers ``simulate`` (through its hooks).
+
+``simulate(..., backend="compiled" | "auto")`` asks ``robot.machine.compiled_backend()`` for this
+object, calls :meth:`CompiledBackend.why_not` (``None`` when the run is supported, else the reason)
+and :meth:`CompiledBackend.integrate`, which fills the same record the Pinocchio loop fills
+(q, v, q̈, τ at ``t = k·dt``). The reference is precomputed by ``simulate`` at every stage time
+(``2k`` rows for RK4's half steps, ``k`` for Euler) and passed as arrays.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ....errors import SimulationDiverged
+from ..params import JOINT_NAMES
+from .problem import Plan, Unsupported, plan
+
+__all__ = ["BACKEND", "CompiledBackend"]
+
+Array = NDArray[np.float64]
+
+
+class CompiledBackend:
+    """numba loop of the hybrid machine's serial chain or closed loop, built-in controllers."""
+
+    name = "compiled"
+
+    def why_not(self, robot: Any, plant: Any, controller: Any, *, closed_loop: bool = False,
+                disturbance: Any = None, **_: Any) -> str | None:
+        """``None`` if the compiled loop reproduces this run, else what is not supported (one sentence)."""
+        try:
+            plan(robot, plant, controller, closed_loop=closed_loop, disturbance=disturbance)
+        except Unsupported as exc:
+            return str(exc)
+        return None
+
+    def integrate(self, robot: Any, plant: Any, controller: Any, *, integrator: str, closed_loop: bool,
+                  hold_every: int, dt: float, n_steps: int, threshold: float, q0: Array, v0: Array, x0: Array,
+                  q_rows: Array, qd_rows: Array, qdd_rows: Array, record: Any, disturbance: Any = None) -> None:
+        """Run the loop and fill ``record.q``, ``.v``, ``.qdd``, ``.tau`` (n_steps + 1, 5).
+
+        Raises:
+            SimulationDiverged: the state left ``threshold`` or became non-finite (time and component named).
+            Unsupported: see :meth:`why_not`.
+        """
+        from .cache import load_kernels
+
+        setup = plan(robot, plant, controller, closed_loop=closed_loop, disturbance=disturbance)
+        kernels = load_kernels()
+        out = [np.empty((n_steps + 1, 5)) for _ in range(4)]
+        summary = np.empty((4, 5))
+        status, step, component = kernels.integrate(
+            *_arguments(setup, q0, v0, x0, q_rows, qd_rows, qdd_rows), setup.plant_p, setup.plant_friction,
+            setup.plant_loop, float(dt), int(n_steps), integrator == "rk4", int(hold_every), float(threshold), True,
+            *out, summary)
+        raise_status(int(status), int(step), int(component), dt, integrator, threshold)
+        record.q[:], record.v[:], record.qdd[:], record.tau[:] = out
+
+
+def _arguments(setup: Plan, q0: Array, v0: Array, x0: Array, q_rows: Array, qd_rows: Array, qdd_rows: Array
+               ) -> tuple[Any, ...]:
+    """The kernel's leading arguments (controller and reference), contiguous float64."""
+    def rows(a: Array) -> Array:
+        return np.ascontiguousarray(a, dtype=float)
+
+    return (setup.kind, setup.gains, setup.n_states, rows(x0).reshape(-1), rows(q0), rows(v0), rows(q_rows),
+            rows(qd_rows), rows(qdd_rows), setup.controller_p, setup.controller_friction, setup.controller_loop)
+
+
+def raise_status(status: int, step: int, component: int, dt: float, integrator: str, threshold: float) -> None:
+    """Raise the :class:`SimulationDiverged` a kernel status stands for (nothing for status 0)."""
+    if status == 0:
+        return
+    from ....integrators import divergence_hint
+
+    t = step * dt
+    if status == 1:
+        name = JOINT_NAMES[component % 5] + (" position" if component < 5 else " velocity")
+        raise SimulationDiverged(f"simulation diverged at t = {t:.6g} s ({integrator}, dt = {dt:g} s): {name} "
+                                 f"left ±{threshold:g} (SI) or became non-finite; {divergence_hint(integrator)}")
+    raise SimulationDiverged(f"simulation diverged at t = {t:.6g} s ({integrator}, dt = {dt:g} s): a non-finite "
+                             f"effort or acceleration; {divergence_hint(integrator)}")
+
+
+#: The one instance the machine's hooks hand out.
+BACKEND = CompiledBackend()

@@ -1,0 +1,121 @@
+"""Generate :mod:`._generated` (the closed-form dynamics) from the symbolic model; needs sympy.
+
+``python -m hybrid5dof.machines.hybrid5dof.compiled.generate`` rewrites the committed module;
+``--check`` only compares (exit status 1 when it differs). The generated functions are plain
+Python on float64 arrays (``math`` functions, common subexpressions as locals) that numba compiles;
+every physical number comes from the parameter vector ``p`` (:mod:`.layout`), so a new
+:class:`~hybrid5dof.Params` needs no regeneration.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["TARGET", "generate_source", "main"]
+
+TARGET = Path(__file__).with_name("_generated.py")
+
+_HEADER = '''"""Closed-form dynamics of the hybrid machine's serial chain and closed loop (GENERATED: do not edit).
+
+Written by ``python -m hybrid5dof.machines.hybrid5dof.compiled.generate`` from
+:mod:`hybrid5dof.machines.hybrid5dof.symbolic.derive`. Inputs: ``q``, ``v``, ``a`` (5,) float64 and the
+parameter vector ``p`` (:mod:`hybrid5dof.machines.hybrid5dof.compiled.layout`); outputs are written into
+``out``. No friction (the kernels add it). Efforts [N or N·m], masses [kg, kg·m, kg·m²].
+"""
+
+# ruff: noqa
+import math
+
+__all__ = [{names}]
+'''
+
+
+def _function(name: str, doc: str, args: list[str], exprs: list[Any], targets: list[str], symbols: dict[str, Any]
+              ) -> str:
+    import sympy as sp
+    from sympy.printing.pycode import PythonCodePrinter
+
+    printer = PythonCodePrinter({"fully_qualified_modules": True, "standard": "python3"})
+    replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), optimizations="basic")
+    used = set().union(*(e.free_symbols for e in reduced)) | set().union(*(e.free_symbols for _, e in replacements))
+    lines = [f"def {name}({', '.join(args)}):", f'    """{doc}"""']
+    for source, table in symbols.items():
+        for index, symbol in enumerate(table):
+            if symbol in used:
+                lines.append(f"    {symbol.name} = {source}[{index}]")
+    for symbol, expr in replacements:
+        lines.append(f"    {symbol} = {printer.doprint(expr)}")
+    for target, expr in zip(targets, reduced, strict=True):
+        lines.append(f"    {target} = {printer.doprint(expr)}")
+    return "\n".join(lines) + "\n"
+
+
+def _matrix(M: Any, out: str = "out") -> tuple[list[Any], list[str]]:
+    exprs, targets = [], []
+    for i in range(5):
+        for j in range(i, 5):
+            exprs.append(M[i, j])
+            targets.append(f"{out}[{i}, {j}]" if i == j else f"{out}[{i}, {j}] = {out}[{j}, {i}]")
+    return exprs, targets
+
+
+def generate_source() -> str:
+    """The text of :mod:`._generated` (about two seconds of sympy)."""
+    import sympy as sp
+
+    from ..symbolic.derive import derive
+
+    model = derive()
+    p = [model.p[name] for name in model.p]
+    q, dq, ddq = model.q, model.dq, model.ddq
+    zero_a = dict.fromkeys(ddq, 0)
+    zero_v = dict.fromkeys(dq, 0)
+    rnea = list(model.rnea)
+    bias = [e.subs(zero_a) for e in rnea]
+    gravity = [e.subs(zero_v) for e in bias]
+    # the closed loop adds M_extra q̈ + C_extra q̇ (no potential: the nuts move horizontally)
+    extra_m, extra_c = model.loop_extra, model.loop_coriolis_extra
+    loop_bias = [sp.expand(b + (extra_c * sp.Matrix(dq))[i]) for i, b in enumerate(bias)]
+    m_exprs, m_targets = _matrix(model.M)
+    lm_exprs, lm_targets = _matrix(model.M + extra_m)
+    vec = [f"out[{i}]" for i in range(5)]
+    functions = [
+        ("mass_matrix", "Serial M(q) (5×5, armature included) into out.", ["q", "p", "out"], m_exprs, m_targets,
+         {"q": q, "p": p}),
+        ("bias", "Serial h(q, v) = C(q, v) v + g(q) (5,) into out.", ["q", "v", "p", "out"], bias, vec,
+         {"q": q, "v": dq, "p": p}),
+        ("rnea", "Serial τ = M(q) a + h(q, v) (5,) into out.", ["q", "v", "a", "p", "out"], rnea, vec,
+         {"q": q, "v": dq, "a": ddq, "p": p}),
+        ("gravity", "Serial g(q) (5,) into out.", ["q", "p", "out"], gravity, vec, {"q": q, "p": p}),
+        ("loop_mass_matrix", "Closed-loop machine's M(q) in φ (5×5) into out.", ["q", "p", "out"], lm_exprs,
+         lm_targets, {"q": q, "p": p}),
+        ("loop_bias", "Closed-loop machine's h(q, v) in φ (5,) into out.", ["q", "v", "p", "out"], loop_bias, vec,
+         {"q": q, "v": dq, "p": p}),
+    ]
+    names = ", ".join(f'"{f[0]}"' for f in functions)
+    parts = [_HEADER.format(names=names)]
+    for name, doc, args, exprs, targets, symbols in functions:
+        parts.append("\n\n" + _function(name, doc, args, exprs, targets, symbols))
+    return "".join(parts)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Write (or with ``--check`` compare) the generated module; returns the exit status."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="only compare with the committed file")
+    args = parser.parse_args(argv)
+    source = generate_source()
+    if args.check:
+        same = TARGET.exists() and TARGET.read_text() == source
+        print(f"{TARGET} is {'up to date' if same else 'OUT OF DATE'}")
+        return 0 if same else 1
+    TARGET.write_text(source)
+    print(f"wrote {TARGET}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,316 @@
+"""The numba kernels: the whole simulation loop (reference rows, controller, plant, integrator).
+
+One kernel, :func:`integrate`, covers every supported combination through runtime options (one
+compile, cached on disk): controller kind (:data:`COMPUTED_TORQUE`, :data:`PD_GRAVITY`,
+:data:`SLIDING_MODE`, :data:`JOINT_PID`), RK4 or semi-implicit Euler, continuous or sampled
+control (zero-order hold, controller state by forward Euler per period), serial or closed-loop
+plant and controller model, viscous + smooth-Coulomb friction. :func:`integrate_batch` runs many
+plants in parallel (``prange``) and keeps per-plant summaries. Units: SI throughout.
+
+The sliding-mode law needs ``C(q, q̇) q̇r``; with the Christoffel ``C`` it is the symmetric bilinear
+form of ``Q(v) = C(q, v) v = h(q, v) − g(q)``, so ``C(q, v) w = (h(q, v + w) − h(q, v − w)) / 4``
+(gravity cancels) — two evaluations of the generated ``h``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from . import _generated as gen
+
+__all__ = ["COMPUTED_TORQUE", "JOINT_PID", "PD_GRAVITY", "SLIDING_MODE", "integrate", "integrate_batch"]
+
+from .kernels_ids import COMPUTED_TORQUE, JOINT_PID, PD_GRAVITY, SLIDING_MODE
+
+_jit = njit(cache=True, error_model="numpy")
+_inline = njit(cache=True, error_model="numpy", inline="always")  # small helpers: no call, no array refcounts
+
+mass_matrix = _jit(gen.mass_matrix)
+bias = _jit(gen.bias)
+rnea = _jit(gen.rnea)
+gravity = _jit(gen.gravity)
+loop_mass_matrix = _jit(gen.loop_mass_matrix)
+loop_bias = _jit(gen.loop_bias)
+
+
+@_inline
+def _mass(q, p, loop, out):  # type: ignore[no-untyped-def]
+    if loop:
+        loop_mass_matrix(q, p, out)
+    else:
+        mass_matrix(q, p, out)
+
+
+@_inline
+def _bias(q, v, p, loop, out):  # type: ignore[no-untyped-def]
+    if loop:
+        loop_bias(q, v, p, out)
+    else:
+        bias(q, v, p, out)
+
+
+@_inline
+def _friction(v, f, j):  # type: ignore[no-untyped-def]
+    """Friction effort of joint j: f = [viscous (5), coulomb (5), v_s]."""
+    if f[5 + j] == 0.0:  # no Coulomb part: skip the tanh
+        return f[j] * v[j]
+    return f[j] * v[j] + f[5 + j] * math.tanh(v[j] / f[10])
+
+
+@_inline
+def _solve(M, b, out, L, y):  # type: ignore[no-untyped-def]
+    """out = M⁻¹ b for a symmetric positive definite 5×5 M (Cholesky into L, M untouched; y scratch)."""
+    for j in range(5):
+        s = M[j, j]
+        for k in range(j):
+            s -= L[j, k] * L[j, k]
+        d = math.sqrt(s)
+        L[j, j] = d
+        for i in range(j + 1, 5):
+            s = M[i, j]
+            for k in range(j):
+                s -= L[i, k] * L[j, k]
+            L[i, j] = s / d
+    for i in range(5):
+        s = b[i]
+        for k in range(i):
+            s -= L[i, k] * y[k]
+        y[i] = s / L[i, i]
+    for i in range(4, -1, -1):
+        s = y[i]
+        for k in range(i + 1, 5):
+            s -= L[k, i] * out[k]
+        out[i] = s / L[i, i]
+
+
+@_jit
+def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, share):  # type: ignore[no-untyped-def]
+    """τ (5,) and ẋ of the controller at reference row i (laws of hybrid5dof.control).
+
+    With ``share`` (computed torque on a model equal to the plant), ``M`` (5×5) and ``h`` (5,) receive
+    the model's M(q) and h(q, q̇) for the plant to reuse; ``W`` (8, 5) is scratch.
+    """
+    w1, w2, w3 = W[0], W[1], W[2]
+    if kind == COMPUTED_TORQUE:
+        for j in range(5):  # a = (q̈d + Kd q̇d + Kp qd) − (Kp q + Kd q̇), grouped like the controller
+            w1[j] = (rqdd[i, j] + cp[5 + j] * rqd[i, j] + cp[j] * rq[i, j]) - (cp[j] * q[j] + cp[5 + j] * v[j])
+        if share or cloop:
+            _mass(q, pc, cloop, M)
+            _bias(q, v, pc, cloop, h)
+            for j in range(5):
+                s = 0.0
+                for k in range(5):
+                    s += M[j, k] * w1[k]
+                tau[j] = s + h[j]
+        else:  # one RNEA pass is cheaper than M a + h
+            rnea(q, v, w1, pc, tau)
+        for j in range(5):
+            tau[j] += _friction(v, fc, j)
+    elif kind == PD_GRAVITY:
+        gravity(q, pc, w1)
+        for j in range(5):
+            tau[j] = cp[j] * (rq[i, j] - q[j]) + cp[5 + j] * (rqd[i, j] - v[j]) + w1[j]
+    elif kind == SLIDING_MODE:
+        # cp = [lam, kd, model_error, eta, boundary] (5 each)
+        s_var, vr, ar = W[3], W[4], W[5]
+        for j in range(5):
+            e = q[j] - rq[i, j]
+            e_dot = v[j] - rqd[i, j]
+            s_var[j] = e_dot + cp[j] * e
+            vr[j] = rqd[i, j] - cp[j] * e
+            ar[j] = rqdd[i, j] - cp[j] * e_dot
+        _mass(q, pc, cloop, M)
+        for j in range(5):  # C(q, v) vr by polarisation of h − g
+            w1[j] = v[j] + vr[j]
+            w2[j] = v[j] - vr[j]
+        _bias(q, w1, pc, cloop, w3)
+        _bias(q, w2, pc, cloop, w1)
+        gravity(q, pc, w2)
+        for j in range(5):
+            w3[j] = 0.25 * (w3[j] - w1[j])
+        for j in range(5):
+            m_ar = 0.0
+            m_s = 0.0
+            for k in range(5):
+                m_ar += M[j, k] * ar[k]
+                m_s += M[j, k] * (cp[5 + k] * s_var[k])
+            nominal = m_ar + w3[j] + w2[j]
+            gain = cp[10 + j] * abs(nominal) + cp[15 + j] * M[j, j]
+            ratio = min(max(s_var[j] / cp[20 + j], -1.0), 1.0)
+            tau[j] = nominal - m_s + _friction(v, fc, j) - gain * ratio
+    else:  # JOINT_PID; cp = [gear (5), Ra, La, Km, Kb, P, I, D, N, pole, prefilter]
+        ra, la, km, kb = cp[5], cp[6], cp[7], cp[8]
+        kp_, ki, kd_, nf, pole = cp[9], cp[10], cp[11], cp[12], cp[13]
+        pre = cp[14] > 0.5
+        for j in range(5):
+            gear = cp[j]
+            target = gear * rq[i, j]
+            ref = x[15 + j] if pre else target
+            error = ref - gear * q[j]
+            deriv = nf * (error - x[5 + j])
+            voltage = kp_ * error + ki * x[j] + kd_ * deriv
+            current = x[10 + j]
+            xdot[j] = error
+            xdot[5 + j] = deriv
+            xdot[10 + j] = (voltage - ra * current - kb * gear * v[j]) / la
+            if pre:
+                xdot[15 + j] = pole * (target - x[15 + j])
+            tau[j] = gear * km * current
+
+
+@_inline
+def _plant(q, v, tau, pp, fp, ploop, acc, M, h, W, L, shared):  # type: ignore[no-untyped-def]
+    """q̈ of the plant: M(q) q̈ = τ − τ_f(v) − h(q, v); ``shared``: M, h hold the plant's already."""
+    if not shared:
+        _mass(q, pp, ploop, M)
+        _bias(q, v, pp, ploop, h)
+    rhs = W[6]
+    for j in range(5):
+        rhs[j] = tau[j] - _friction(v, fp, j) - h[j]
+    _solve(M, rhs, acc, L, W[7])
+
+
+@_jit
+def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, hold,  # type: ignore[no-untyped-def]
+              threshold, record, out_q, out_v, out_qdd, out_tau, summary):
+    """Integrate one run; returns (status, step, component).
+
+    status 0: done; 1: the state left the threshold or became non-finite after ``step`` steps
+    (``component`` 0..9 = q1..q5, v1..v5); 2: a non-finite effort or acceleration at row ``step``.
+    With ``record`` the rows go into ``out_*`` (n_steps + 1, 5); ``summary`` (4, 5) always receives
+    max |q − q_ref| per joint, Σ (q − q_ref)² per joint, max |τ|, and [max |F1|, max |F2|, 0, 0, 0]
+    of the screw forces (``pp``'s L3).
+    """
+    stride = 2 if rk4 else 1
+    sampled = hold > 0
+    period = hold * dt
+    q = q0.copy()
+    v = v0.copy()
+    x = x0.copy()
+    xs = x0.copy()  # the state fed to a stage
+    qs = np.empty(5)
+    vs = np.empty(5)
+    tau = np.zeros(5)
+    xdot = np.zeros(max(nx, 1))
+    held_next = x0.copy()
+    M = np.empty((5, 5))
+    L = np.empty((5, 5))
+    W = np.empty((8, 5))
+    h = np.empty(5)
+    # computed torque on a model equal to the plant: one M(q), h(q, q̇) per stage serves both
+    same = kind == COMPUTED_TORQUE and cloop == ploop
+    if same:
+        for c in range(pp.size):
+            if pc[c] != pp[c]:
+                same = False
+    acc = np.empty(5)
+    kq = np.empty((4, 5))
+    kv = np.empty((4, 5))
+    kx = np.zeros((4, max(nx, 1)))
+    half = 0.5 * dt
+    l3 = pp[PARAM_L3]
+    for j in range(4):
+        for c in range(5):
+            summary[j, c] = 0.0
+    for k in range(n_steps + 1):
+        i = stride * k
+        control = (not sampled) or (k % hold == 0)
+        if sampled and control:
+            for c in range(nx):
+                x[c] = held_next[c]
+        if control:
+            _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, same)
+        _plant(q, v, tau, pp, fp, ploop, acc, M, h, W, L, same and control)
+        if sampled:
+            if control:
+                for c in range(nx):
+                    held_next[c] = x[c] + period * xdot[c]
+            for c in range(nx):
+                kx[0, c] = 0.0
+        else:
+            for c in range(nx):
+                kx[0, c] = xdot[c]
+        finite = True
+        for c in range(5):
+            if not (math.isfinite(acc[c]) and math.isfinite(tau[c])):
+                finite = False
+        if record:
+            for c in range(5):
+                out_q[k, c] = q[c]
+                out_v[k, c] = v[c]
+                out_qdd[k, c] = acc[c]
+                out_tau[k, c] = tau[c]
+        for c in range(5):
+            e = abs(q[c] - rq[i, c])
+            summary[0, c] = max(summary[0, c], e)
+            summary[1, c] += e * e
+            summary[2, c] = max(summary[2, c], abs(tau[c]))
+        kk = math.cos(q[1]) ** 2 / l3
+        summary[3, 0] = max(summary[3, 0], abs(0.5 * tau[0] - kk * tau[1]))
+        summary[3, 1] = max(summary[3, 1], abs(0.5 * tau[0] + kk * tau[1]))
+        if not finite:
+            return 2, k, 0
+        if k == n_steps:
+            break
+        if rk4:
+            for c in range(5):
+                kq[0, c] = v[c]
+                kv[0, c] = acc[c]
+            for stage in range(1, 4):
+                scale = dt if stage == 3 else half
+                ts = i + (2 if stage == 3 else 1)
+                for c in range(5):
+                    qs[c] = q[c] + scale * kq[stage - 1, c]
+                    vs[c] = v[c] + scale * kv[stage - 1, c]
+                for c in range(nx):
+                    xs[c] = x[c] + scale * kx[stage - 1, c]
+                if not sampled:
+                    _control(kind, cp, ts, qs, vs, xs, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, same)
+                _plant(qs, vs, tau, pp, fp, ploop, acc, M, h, W, L, same and not sampled)
+                for c in range(5):
+                    kq[stage, c] = vs[c]
+                    kv[stage, c] = acc[c]
+                for c in range(nx):
+                    kx[stage, c] = 0.0 if sampled else xdot[c]
+            sixth = dt / 6.0
+            for c in range(5):
+                q[c] += sixth * (kq[0, c] + 2.0 * (kq[1, c] + kq[2, c]) + kq[3, c])
+                v[c] += sixth * (kv[0, c] + 2.0 * (kv[1, c] + kv[2, c]) + kv[3, c])
+            for c in range(nx):
+                x[c] += sixth * (kx[0, c] + 2.0 * (kx[1, c] + kx[2, c]) + kx[3, c])
+        else:  # semi-implicit Euler: v and x first, then q with the new v
+            for c in range(5):
+                v[c] += dt * acc[c]
+            for c in range(nx):
+                x[c] += dt * kx[0, c]
+            for c in range(5):
+                q[c] += dt * v[c]
+        for c in range(5):
+            if not (abs(q[c]) <= threshold):
+                return 1, k + 1, c
+            if not (abs(v[c]) <= threshold):
+                return 1, k + 1, 5 + c
+    return 0, n_steps, 0
+
+
+PARAM_L3 = 58  # index of L3 in layout.PARAMETER_NAMES (checked by the tests)
+
+
+@njit(cache=True, parallel=True)
+def integrate_batch(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pps, fps, ploop, dt, n_steps, rk4,  # type: ignore[no-untyped-def]
+                    hold, threshold, summaries, status, full, out_q, out_v, out_qdd, out_tau):
+    """:func:`integrate` for each plant row of ``pps`` (N, P) / ``fps`` (N, 11), in parallel.
+
+    ``summaries`` (N, 4, 5) and ``status`` (N, 3) receive each run's results; with ``full`` the rows go
+    into ``out_*`` (N, n_steps + 1, 5).
+    """
+    n = pps.shape[0]
+    for r in prange(n):
+        st = integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pps[r], fps[r], ploop, dt, n_steps,
+                       rk4, hold, threshold, full, out_q[r], out_v[r], out_qdd[r], out_tau[r], summaries[r])
+        status[r, 0] = st[0]
+        status[r, 1] = st[1]
+        status[r, 2] = st[2]
