@@ -1,0 +1,255 @@
+"""Joint motion of the hybrid robot along a 5-axis tool motion: :class:`ToolPathTrajectory`.
+
+The tool tip follows the motion's p(t) and the tool z axis its a(t); the rotation about the tool
+axis is left free (the spindle's), so each sample has the closed-form solution of SPEC §4 on the
+continuous branch planned by :mod:`.toolpath_plan` (no branch flips, φ4 and φ5 unwrapped).
+
+**Accuracy: analytic.** q(t) is the closed form at every queried t (not interpolated); q̇, q̈ are
+the exact rates of the position joints (SPEC §4 differentiated) and of (ψ, φ5) by implicit
+differentiation of the axis. Within :data:`NEAR_POLE` of the pole, where that differentiation is
+ill-conditioned, the rates of ψ and φ5 come from a cubic through four closed-form samples of the
+path parameter 1e-4 rad of axis travel away (error O(h²) relative on q̈). Every batch of samples is
+checked by the closed-form FK: tip within 1e-9 m, axis within 1e-9 rad, or an internal error is raised.
+
+At a pole departure from rest where ψ must change (the previous ψ is not the departure limit), a
+dwell is inserted: tip and axis hold while φ4 turns by a quintic rest-to-rest law (the tool spins
+about its own axis), with peak speed ≤ ``spin_speed`` and acceleration ≤ ``spin_acceleration``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ...errors import Hybrid5dofError, InvalidInput, UnreachablePose
+from ...toolpath.motion import Hold, ToolMotion, ToolMotionPath
+from ...trajectory.base import JointSample, TaskSample, Trajectory, _unbatch, as_times
+from ...trajectory.timescaling import polynomial_scaling
+from ._resolve import resolve_params
+from .kinematics import forward
+from .params import Params
+from .task_ik import joint_from_task
+from .tool_axis import angle_from_pole, axis_rates, branch_angles
+from .toolpath_plan import POLE, PiecePlan, departure_limit, entry_at_pole, plan_piece, unwrap_near
+
+__all__ = ["FK_TOLERANCE", "NEAR_POLE", "ToolPathTrajectory"]
+
+Array = NDArray[np.float64]
+
+#: Below this axis angle from the pole [rad] the (ψ, φ5) rates come from a stencil.
+NEAR_POLE = 1e-6
+#: FK check of every sample: tip [m] and axis [rad].
+FK_TOLERANCE = 1e-9
+_STENCIL_TRAVEL = 1e-4  # rad of axis travel between stencil points
+_UPWARD_SLACK = 1e-12  # a_z may exceed 0 by rounding only
+# quintic rest-to-rest: peak speed 15/8 Δ/T, peak acceleration 10/√3 Δ/T²
+_QUINTIC_SPEED, _QUINTIC_ACCEL = 1.875, 10.0 / math.sqrt(3.0)
+
+
+class ToolPathTrajectory(Trajectory):
+    """The hybrid robot's joint trajectory along a tool motion (tip and tool axis, base frame).
+
+    Args:
+        motion: a :class:`~hybrid5dof.toolpath.ToolMotionPath` (e.g. ``ToolPath.timed(frame)``).
+        params: robot parameters (reference when ``None``).
+        branch: sign of φ5 where the start leaves it free (+1 or −1).
+        psi0: ψ = φ2 + φ4 [rad] at the start when the start axis is vertical (ψ free there); by
+            default φ2(0), i.e. φ4(0) = 0.
+        spin_speed, spin_acceleration: limits of the φ4 turns inserted at pole departures [rad/s, rad/s²].
+        name: trajectory name (the motion's by default).
+
+    Raises:
+        UnreachablePose: the axis points upward somewhere (a_z > 0), or the tip leaves |px| ≤ L1.
+        InvalidInput: a bad branch or limit.
+    """
+
+    def __init__(self, motion: ToolMotionPath, params: Params | None = None, *, branch: int = 1,
+                 psi0: float | None = None, spin_speed: float = 2.0, spin_acceleration: float = 10.0,
+                 name: str | None = None) -> None:
+        if branch not in (1, -1):
+            raise InvalidInput(f"branch must be +1 or -1 (the sign of phi5), got {branch!r}")
+        for label, value in (("spin_speed", spin_speed), ("spin_acceleration", spin_acceleration)):
+            if not (math.isfinite(value) and value > 0.0):
+                raise InvalidInput(f"{label} must be a finite number > 0, got {value!r}")
+        self.params = resolve_params(params)
+        self.branch, self.spin_speed, self.spin_acceleration = branch, float(spin_speed), float(spin_acceleration)
+        self._check_reach(motion)
+        start_phi2 = float(joint_from_task(self._task_of(motion, np.zeros(1)), np.zeros(1), 0.0, 0.0,
+                                           self.params).q[0, 1])
+        self._psi_ref = start_phi2 if psi0 is None else float(psi0)
+        if psi0 is None:  # a start at the pole leaves ψ free: take the first departure's, no spin needed
+            for piece in motion.pieces:
+                at_pole, direction = entry_at_pole(piece)
+                if not at_pole:
+                    break
+                if direction is not None:
+                    self._psi_ref = float(unwrap_near(departure_limit(direction, float(branch)), start_phi2))
+                    break
+        plans, dwells = self._plan(motion)
+        if dwells:
+            motion = motion.with_dwells(dwells)
+            plans, again = self._plan(motion)
+            assert not again, "a pole dwell was still needed after inserting the dwells"
+        self.motion, self.plans, self.dwells = motion, plans, dwells
+        super().__init__(name or motion.name, motion.duration, 5)
+
+    # -- planning ----------------------------------------------------------------------------
+    def _check_reach(self, motion: ToolMotionPath) -> None:
+        times = np.linspace(0.0, motion.duration, max(2001, 20 * len(motion.pieces) + 1))
+        sample = motion.motion(times)
+        up = sample.axis[:, 2] > _UPWARD_SLACK
+        if np.any(up):
+            i = int(np.argmax(up))
+            raise UnreachablePose(
+                f"the tool axis {np.round(sample.axis[i], 6).tolist()} at t = {times[i]:.6g} s points upward "
+                "(a_z > 0): the robot reaches only the lower hemisphere of tool directions")
+        joint_from_task(TaskSample(sample.p, sample.v, sample.a), times, 0.0, 0.0, self.params)
+
+    @staticmethod
+    def _task_of(motion: ToolMotionPath, times: Array) -> TaskSample:
+        sample = motion.motion(times)
+        return TaskSample(sample.p, sample.v, sample.a)
+
+    def _departure(self, piece: Any, psi_prev: float) -> tuple[float, float] | None:
+        """(ψ to start with, its branch sign) when ``piece`` leaves the pole; None when it does not."""
+        at_pole, direction = entry_at_pole(piece)
+        if not at_pole or direction is None:
+            return None
+        options = [(float(unwrap_near(departure_limit(direction, s), psi_prev)), s) for s in (1.0, -1.0)]
+        if psi_prev is None:
+            return options[0] if self.branch == 1 else options[1]
+        return min(options, key=lambda option: (abs(option[0] - psi_prev), -option[1] * self.branch))
+
+    def _plan(self, motion: ToolMotionPath) -> tuple[list[PiecePlan], dict[int, float]]:
+        pieces = motion.pieces
+        plans: list[PiecePlan] = []
+        dwells: dict[int, float] = {}
+        psi_prev, phi5_prev = self._psi_ref, 0.0
+        first = pieces[0]
+        start_axis = first.geometry.at(first.parameter(np.zeros(1))[0]).axis
+        if angle_from_pole(start_axis)[0] >= POLE:  # the start fixes ψ up to the branch
+            psi, phi5 = branch_angles(start_axis, float(self.branch))
+            psi_prev, phi5_prev = float(unwrap_near(psi[0], self._psi_ref)), float(phi5[0])
+        else:
+            leave = self._departure(first, self._psi_ref)
+            if leave is not None:
+                psi_prev = float(unwrap_near(departure_limit(entry_at_pole(first)[1], float(self.branch)),  # type: ignore[arg-type]
+                                             self._psi_ref))
+        for k, piece in enumerate(pieces):
+            if piece.kind == "dwell" and isinstance(piece.geometry, Hold) and k + 1 < len(pieces):
+                leave = self._departure(pieces[k + 1], psi_prev)
+                if leave is not None and abs(leave[0] - psi_prev) > 1e-12:
+                    turn = leave[0] - psi_prev
+                    plans.append(PiecePlan("spin", psi_prev, leave[0], phi5_prev, phi5_prev, turn=turn))
+                    psi_prev = leave[0]
+                    continue
+            leave = self._departure(piece, psi_prev) if k > 0 else None
+            if leave is not None and abs(leave[0] - psi_prev) > 1e-12:
+                turn = abs(leave[0] - psi_prev)
+                dwells[k - 1] = max(_QUINTIC_SPEED * turn / self.spin_speed,
+                                    math.sqrt(_QUINTIC_ACCEL * turn / self.spin_acceleration), 1e-3)
+                psi_prev = leave[0]
+            plan = plan_piece(piece, psi_prev, phi5_prev)
+            plans.append(plan)
+            psi_prev, phi5_prev = plan.psi_end, plan.phi5_end
+        return plans, dwells
+
+    # -- evaluation --------------------------------------------------------------------------
+    def _closed_form(self, plan: PiecePlan, u: Array, axis: Array) -> tuple[Array, Array]:
+        """(ψ, φ5) on the planned branch at parameters ``u``: the closed form nearest the plan's grid."""
+        assert plan.u is not None and plan.psi is not None and plan.phi5 is not None
+        ref_psi = np.interp(u, plan.u, plan.psi) if plan.u[-1] >= plan.u[0] else np.interp(
+            u, plan.u[::-1], plan.psi[::-1])
+        ref_phi5 = np.interp(u, plan.u, plan.phi5) if plan.u[-1] >= plan.u[0] else np.interp(
+            u, plan.u[::-1], plan.phi5[::-1])
+        best_psi, best_phi5, best_cost = ref_psi.copy(), ref_phi5.copy(), np.full(u.size, np.inf)
+        for s in (1.0, -1.0):
+            psi, phi5 = branch_angles(axis, s)
+            psi, phi5 = unwrap_near(psi, ref_psi), unwrap_near(phi5, ref_phi5)
+            cost = np.abs(psi - ref_psi) + np.abs(phi5 - ref_phi5)
+            better = cost < best_cost
+            best_psi[better], best_phi5[better], best_cost[better] = psi[better], phi5[better], cost[better]
+        pole = angle_from_pole(axis) < POLE
+        best_psi[pole] = ref_psi[pole]  # undetermined there: the plan's continuous value
+        best_phi5[pole] = unwrap_near(0.0, ref_phi5[pole])
+        return best_psi, best_phi5
+
+    def _stencil(self, k: int, u: float) -> tuple[float, float, float, float, float]:
+        """ψ, Ψ', Ψ'', Φ5', Φ5'' at ``u`` from a cubic through four closed-form samples (near the pole)."""
+        piece, plan = self.motion.pieces[k], self.plans[k]
+        speed = float(np.linalg.norm(piece.geometry.at(np.array([u])).daxis[0]))
+        if speed < 1e-12:
+            psi, _ = self._closed_form(plan, np.array([u]), piece.geometry.at(np.array([u])).axis)
+            return float(psi[0]), 0.0, 0.0, 0.0, 0.0
+        h = _STENCIL_TRAVEL / speed
+        offsets = np.array([-2.0, -1.0, 1.0, 2.0])
+        us = u + offsets * h
+        psi, phi5 = self._closed_form(plan, us, piece.geometry.at(us).axis)
+        vander = np.vander(offsets, 4, increasing=True)
+        c_psi, c_phi5 = np.linalg.solve(vander, psi), np.linalg.solve(vander, phi5)
+        return float(c_psi[0]), c_psi[1] / h, 2.0 * c_psi[2] / h**2, c_phi5[1] / h, 2.0 * c_phi5[2] / h**2
+
+    def _orientation(self, index: Array, u: Array, ud: Array, udd: Array, sample: ToolMotion,
+                     times: Array) -> tuple[Array, ...]:
+        n = u.size
+        psi, phi5, psi_d, phi5_d, psi_dd, phi5_dd = (np.zeros(n) for _ in range(6))
+        for k in np.unique(index):
+            mask = index == k
+            plan, piece = self.plans[k], self.motion.pieces[k]
+            if plan.kind == "hold":
+                psi[mask], phi5[mask] = plan.psi_start, plan.phi5_start
+            elif plan.kind == "spin":
+                law = polynomial_scaling("quintic", piece.duration)
+                s, sd, sdd = law(times[mask] - piece.start)
+                psi[mask] = plan.psi_start + plan.turn * s
+                psi_d[mask], psi_dd[mask] = plan.turn * sd, plan.turn * sdd
+                phi5[mask] = plan.phi5_start
+            else:
+                axis = sample.axis[mask]
+                psi[mask], phi5[mask] = self._closed_form(plan, u[mask], axis)
+                rates = axis_rates(psi[mask], phi5[mask], sample.axis_rate[mask], sample.axis_acc[mask])
+                psi_d[mask], phi5_d[mask], psi_dd[mask], phi5_dd[mask] = rates
+                for i in np.flatnonzero(mask)[angle_from_pole(axis) < NEAR_POLE]:
+                    value, d1, d2, f1, f2 = self._stencil(int(k), float(u[i]))
+                    if angle_from_pole(sample.axis[i:i + 1])[0] < POLE:
+                        psi[i] = value
+                    psi_d[i], psi_dd[i] = d1 * ud[i], d2 * ud[i] ** 2 + d1 * udd[i]
+                    phi5_d[i], phi5_dd[i] = f1 * ud[i], f2 * ud[i] ** 2 + f1 * udd[i]
+        return psi, phi5, psi_d, phi5_d, psi_dd, phi5_dd
+
+    def _joint(self, times: Array) -> JointSample:
+        index, u, ud, udd = self.motion.locate(times)
+        sample = self.motion.motion(times)
+        position = joint_from_task(TaskSample(sample.p, sample.v, sample.a), times, 0.0, 0.0, self.params)
+        psi, phi5, psi_d, phi5_d, psi_dd, phi5_dd = self._orientation(index, u, ud, udd, sample, times)
+        q, qd, qdd = position.q.copy(), position.qd.copy(), position.qdd.copy()
+        q[:, 3], q[:, 4] = psi - q[:, 1], phi5
+        qd[:, 3], qd[:, 4] = psi_d - qd[:, 1], phi5_d
+        qdd[:, 3], qdd[:, 4] = psi_dd - qdd[:, 1], phi5_dd
+        self._verify(q, sample, times)
+        return JointSample(q, qd, qdd)
+
+    def _verify(self, q: Array, sample: ToolMotion, times: Array) -> None:
+        poses = forward(q, self.params)
+        tip = np.linalg.norm(poses[:, :3, 3] - sample.p, axis=1)
+        axis = 2.0 * np.arcsin(np.clip(0.5 * np.linalg.norm(poses[:, :3, 2] - sample.axis, axis=1), 0.0, 1.0))
+        worst = int(np.argmax(np.maximum(tip, axis)))
+        if tip[worst] > FK_TOLERANCE or axis[worst] > FK_TOLERANCE:
+            raise Hybrid5dofError(
+                f"internal check failed: at t = {times[worst]:.9g} s the FK of q = {q[worst].tolist()} misses the "
+                f"tool path by {tip[worst]:.3g} m (tip) and {axis[worst]:.3g} rad (axis); please report this")
+
+    # -- task-space views ----------------------------------------------------------------------
+    def task(self, t: Any) -> TaskSample:
+        """Tool-tip position, velocity and acceleration [m, m/s, m/s²] in the base frame at ``t`` [s]."""
+        times, batched = as_times(t)
+        return _unbatch(self._task_of(self.motion, times), batched)
+
+    def tool_axis(self, t: Any) -> Array:
+        """Reference tool axis (unit, base frame) at ``t`` [s]: (3,) or (N, 3)."""
+        times, batched = as_times(t)
+        axis = self.motion.motion(times).axis
+        return axis if batched else axis[0]

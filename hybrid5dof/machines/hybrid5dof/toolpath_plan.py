@@ -1,0 +1,168 @@
+"""Branch and unwrapping plan of a tool motion for the hybrid robot: continuous (ψ, φ5) on a grid.
+
+For every piece of a :class:`~hybrid5dof.toolpath.ToolMotionPath` the tool axis is sampled on a
+grid of the piece's parameter u, refined until neighbouring samples differ by less than
+:data:`MAX_STEP` in ψ and in φ5. Walking the grid, each sample takes the branch (sign of φ5, turns
+of 2π) nearest its predecessor, so the motion never flips branch. At the pole (axis vertical,
+φ5 = 0) ψ is undetermined:
+
+* crossing the pole while moving, the nearest branch is the one whose φ5 changes sign: the
+  crossing is carried by φ5 and ψ stays continuous;
+* sitting at the pole, ψ keeps its value;
+* leaving the pole from rest, ψ must equal the departure direction's limit s·π/2 − atan2(d_y, d_x)
+  (d: the axis' initial direction of motion, s = sign φ5); when that differs from the value held,
+  the caller inserts a dwell in which φ4 alone turns (the tool spins about its own axis, nothing
+  else moves) — the plan reports the turn needed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ...toolpath.motion import Hold, Piece
+from .tool_axis import angle_from_pole, branch_angles
+
+__all__ = ["MAX_STEP", "POLE", "PiecePlan", "departure_limit", "entry_at_pole", "plan_piece", "unwrap_near"]
+
+Array = NDArray[np.float64]
+
+#: Axis angle from the pole [rad] below which ψ counts as undetermined.
+POLE = 1e-12
+#: Largest change of ψ or φ5 [rad] between neighbouring grid samples.
+MAX_STEP = 0.2
+_TWO_PI = 2.0 * math.pi
+_MAX_ROUNDS = 60
+
+
+def unwrap_near(angle: Array | float, reference: Array | float) -> Array:
+    """``angle`` shifted by whole turns to lie within π of ``reference``."""
+    return np.asarray(angle + _TWO_PI * np.round((np.asarray(reference) - angle) / _TWO_PI), dtype=float)
+
+
+@dataclass
+class PiecePlan:
+    """The (ψ, φ5) plan of one piece.
+
+    Attributes:
+        kind: ``"path"`` (closed form along the grid), ``"hold"`` (ψ, φ5 constant: an axis held at
+            the pole, or a still piece) or ``"spin"`` (a dwell at the pole turning ψ by ``turn``).
+        u, psi, phi5: the grid (M,) and the continuous angles on it [rad] (``"path"`` only).
+        psi_start, psi_end, phi5_start, phi5_end: the angles at the piece's ends [rad].
+        turn: ψ change of a ``"spin"`` piece [rad].
+    """
+
+    kind: str
+    psi_start: float
+    psi_end: float
+    phi5_start: float
+    phi5_end: float
+    u: Array | None = None
+    psi: Array | None = None
+    phi5: Array | None = None
+    turn: float = 0.0
+
+
+def _axes(piece: Piece, u: Array) -> tuple[Array, Array]:
+    point = piece.geometry.at(u)
+    return point.axis, point.daxis
+
+
+def _parameter_range(piece: Piece) -> tuple[float, float]:
+    u = piece.parameter(np.array([0.0, piece.duration]))[0]
+    return float(u[0]), float(u[1])
+
+
+def departure_limit(direction: Array, sign: float) -> float:
+    """ψ [rad] at the pole when the axis leaves it along ``direction`` (3,) with sign(φ5) = ``sign``."""
+    return sign * 0.5 * math.pi - math.atan2(float(direction[1]), float(direction[0]))
+
+
+def _walk(axis: Array, psi_prev: float, phi5_prev: float) -> tuple[Array, Array]:
+    """Continuous (ψ, φ5) along the samples, from the predecessor values; ψ is NaN at the pole."""
+    at_pole = angle_from_pole(axis) < POLE
+    branches = [branch_angles(axis, s) for s in (1.0, -1.0)]
+    psi, phi5 = np.empty(len(axis)), np.empty(len(axis))
+    for i in range(len(axis)):
+        if at_pole[i]:
+            psi[i], phi5[i] = np.nan, float(unwrap_near(0.0, phi5_prev))
+            phi5_prev = phi5[i]
+            continue
+        best = None
+        for candidate_psi, candidate_phi5 in branches:
+            c_psi = float(unwrap_near(candidate_psi[i], psi_prev))
+            c_phi5 = float(unwrap_near(candidate_phi5[i], phi5_prev))
+            cost = abs(c_psi - psi_prev) + abs(c_phi5 - phi5_prev)
+            if best is None or cost < best[0]:
+                best = (cost, c_psi, c_phi5)
+        assert best is not None
+        psi[i], phi5[i] = best[1], best[2]
+        psi_prev, phi5_prev = psi[i], phi5[i]
+    return psi, phi5
+
+
+def _fill_pole(piece: Piece, u: Array, psi: Array, phi5: Array, psi_entry: float) -> None:
+    """Give the pole samples a ψ: the entry value before the first, the arrival limit after the last."""
+    known = np.flatnonzero(~np.isnan(psi))
+    if known.size == 0:
+        psi[:] = psi_entry
+        return
+    psi[: known[0]] = psi_entry
+    last = known[-1]
+    if last < len(psi) - 1:
+        direction = -_axes(piece, u[-1:])[1][0]  # looking back from the pole along the arrival
+        if math.hypot(direction[0], direction[1]) > 1e-12:
+            limit = departure_limit(direction, math.copysign(1.0, phi5[last]))
+            psi[last + 1:] = unwrap_near(limit, psi[last])
+        else:
+            psi[last + 1:] = psi[last]
+    gaps = np.isnan(psi)
+    if np.any(gaps):  # crossings inside the piece: ψ there does not move the axis
+        psi[gaps] = np.interp(u[gaps], u[~gaps], psi[~gaps])
+
+
+def plan_piece(piece: Piece, psi_prev: float, phi5_prev: float, samples: int = 33) -> PiecePlan:
+    """The plan of a piece entered with ψ = ``psi_prev`` and φ5 = ``phi5_prev`` (already consistent).
+
+    The caller has settled the entry: at a pole departure ``psi_prev`` is the departure limit.
+    """
+    if isinstance(piece.geometry, Hold):
+        return PiecePlan("hold", psi_prev, psi_prev, phi5_prev, phi5_prev)
+    u0, u1 = _parameter_range(piece)
+    u = np.linspace(u0, u1, samples)
+    for _ in range(_MAX_ROUNDS):
+        axis, _ = _axes(piece, u)
+        psi, phi5 = _walk(axis, psi_prev, phi5_prev)
+        if np.all(np.isnan(psi)):
+            return PiecePlan("hold", psi_prev, psi_prev, phi5[0], phi5[-1])
+        filled = psi.copy()
+        _fill_pole(piece, u, filled, phi5, psi_prev)
+        jumps = (np.abs(np.diff(filled)) > MAX_STEP) | (np.abs(np.diff(phi5)) > MAX_STEP)
+        spacing = np.diff(u) > 1e-13 * (1.0 + np.abs(u[1:]))
+        split = jumps & spacing
+        if not np.any(split):
+            return PiecePlan("path", float(filled[0]), float(filled[-1]), float(phi5[0]), float(phi5[-1]),
+                             u, filled, phi5)
+        u = np.sort(np.concatenate([u, 0.5 * (u[:-1][split] + u[1:][split])]))
+    return PiecePlan("path", float(filled[0]), float(filled[-1]), float(phi5[0]), float(phi5[-1]), u, filled, phi5)
+
+
+def entry_at_pole(piece: Piece) -> tuple[bool, Array | None]:
+    """Whether the piece starts at the pole, and the axis' initial direction of motion there (or None)."""
+    if isinstance(piece.geometry, Hold):
+        return bool(angle_from_pole(piece.geometry.axis[None, :])[0] < POLE), None
+    u0, u1 = _parameter_range(piece)
+    axis, daxis = _axes(piece, np.array([u0]))
+    if angle_from_pole(axis)[0] >= POLE:
+        return False, None
+    direction = daxis[0] * math.copysign(1.0, u1 - u0)
+    if math.hypot(direction[0], direction[1]) > 1e-12:
+        return True, direction
+    # no first-order motion at u0 (e.g. a curve at rest there): the first sample off the pole
+    grid = np.linspace(u0, u1, 257)[1:]
+    axes, _ = _axes(piece, grid)
+    off = np.flatnonzero(angle_from_pole(axes) >= POLE)
+    return True, (axes[off[0]] if off.size else None)
