@@ -35,7 +35,8 @@ from .errors import (
 from .example_robots import load_example
 from .history import History
 from .machines.hybrid5dof import description, kinematics, params
-from .machines.hybrid5dof.closed_loop import ClosedLoopRobot, load_closed_loop
+from .machines.hybrid5dof.closed_loop import ClosedLoopRobot
+from .machines.hybrid5dof.closed_loop import load_closed_loop as _load_hybrid_closed_loop
 from .machines.hybrid5dof.params import REFERENCE, Params
 from .machines.hybrid5dof.serial import load
 from .robot import Robot
@@ -87,6 +88,41 @@ __all__ = [
     "simulate",
     *_LAZY_MODULES,
 ]
+
+
+#: The closed-loop machines :func:`load_closed_loop` builds by name.
+CLOSED_LOOP_MACHINES = ("hybrid5dof", "five_bar")
+
+
+def load_closed_loop(machine: Any = None, **options: Any) -> Any:
+    """Build a closed-loop machine: the hybrid machine (default) or the planar five-bar.
+
+    Args:
+        machine: ``None`` or ``"hybrid5dof"`` (the whole hybrid machine, reference parameters), a
+            :class:`Params` (the hybrid machine with those), ``"five_bar"`` or a
+            ``FiveBarParams`` (the five-bar of :mod:`hybrid5dof.machines.five_bar`); also accepted
+            as ``params=``.
+        **options: the chosen loader's keyword options (solver settings, e.g. ``baumgarte``).
+
+    Raises:
+        InvalidInput: an unknown machine name or parameter type (the message lists the valid names).
+    """
+    from .machines.five_bar import FiveBarParams, load_five_bar
+
+    if "params" in options:  # load_closed_loop(params=...) as in SPEC §7
+        if machine is not None:
+            raise InvalidInput(f"give the machine or params=, not both (got {machine!r} and params=)")
+        machine = options.pop("params")
+    name = machine if isinstance(machine, str) else None
+    if machine is None or isinstance(machine, Params) or name == "hybrid5dof":
+        return _load_hybrid_closed_loop(None if name else machine, **options)
+    if isinstance(machine, FiveBarParams) or name == "five_bar":
+        return load_five_bar(None if name else machine, **options)
+    shown = repr(machine) if name is not None else f"of type {type(machine).__name__}"
+    raise InvalidInput(
+        f"unknown closed-loop machine {shown}; valid machines: {list(CLOSED_LOOP_MACHINES)} "
+        "(or a Params / FiveBarParams parameter set)"
+    )
 
 
 def __getattr__(name: str) -> Any:

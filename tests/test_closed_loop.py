@@ -81,7 +81,7 @@ def test_forward_then_inverse_dynamics_round_trip(loop, q, v, a):
     np.testing.assert_allclose(a_back, a_tree, rtol=0, atol=1e-7 * max(1.0, np.abs(a_tree).max()))
     # and the other way: arbitrary efforts → accelerations → the same efforts
     forces = np.array([300.0, -200.0, 50.0, 3.0, -2.0]) * (1 + v[0])
-    a_fd = loop.forward_dynamics(q_tree, v_tree, forces)
+    a_fd = loop.tree_forward_dynamics(q_tree, v_tree, forces)
     np.testing.assert_allclose(loop.inverse_dynamics(q, v, a_fd[6:]), forces, rtol=1e-8, atol=1e-6)
     # the least-squares closure wrenches agree with Pinocchio's λ in the planar components
     solved = loop.constraint_forces(q, v, a)
@@ -111,11 +111,11 @@ def test_massless_nuts_forward_dynamics_inverts_inverse_dynamics(loop_massless, 
     q = clip_phi2(q)
     q_tree, v_tree, a_tree = loop_massless.tree_state(q, v, a)
     efforts = loop_massless.inverse_dynamics(q, v, a)
-    a_back = loop_massless.forward_dynamics(q_tree, v_tree, efforts)
+    a_back = loop_massless.tree_forward_dynamics(q_tree, v_tree, efforts)
     assert np.all(np.isfinite(a_back))
     np.testing.assert_allclose(a_back, a_tree, rtol=0, atol=1e-10 * max(1.0, np.abs(a_tree).max()))
     forces = np.array([300.0, -200.0, 50.0, 3.0, -2.0]) * (1 + v[0])
-    a_fd = loop_massless.forward_dynamics(q_tree, v_tree, forces)
+    a_fd = loop_massless.tree_forward_dynamics(q_tree, v_tree, forces)
     np.testing.assert_allclose(loop_massless.inverse_dynamics(q, v, a_fd[6:]), forces, rtol=0, atol=1e-7)
 
 
@@ -125,7 +125,7 @@ def test_massless_nuts_unpowered_machine_falls_freely_by_hand(loop_massless, q):
     horizontal/vertical-axis motions gravity cannot drive, and the ram (moving along −z0) falls
     freely; in the falling ram the wrist feels no gravity. So a_tree = g·e(φ3) exactly."""
     q_tree = loop_massless.tree_configuration(q)
-    a = loop_massless.forward_dynamics(q_tree, np.zeros(11), np.zeros(5))
+    a = loop_massless.tree_forward_dynamics(q_tree, np.zeros(11), np.zeros(5))
     expected = np.zeros(11)
     expected[TREE_JOINTS.index("phi3")] = REFERENCE.gravity
     np.testing.assert_allclose(a, expected, rtol=0, atol=1e-10)
@@ -134,7 +134,7 @@ def test_massless_nuts_unpowered_machine_falls_freely_by_hand(loop_massless, q):
 def test_non_finite_solver_output_raises_naming_the_state(loop):
     q_tree = loop.tree_configuration([0.5, 0.2, 0.6, 0.0, 0.0])
     with pytest.raises(SimulationDiverged, match=r"non-finite accelerations .* at q_tree=\[0\.457.*v_tree=\[1e\+160"):
-        loop.forward_dynamics(q_tree, np.full(11, 1e160), np.zeros(5))  # the bias forces overflow
+        loop.tree_forward_dynamics(q_tree, np.full(11, 1e160), np.zeros(5))  # the bias forces overflow
 
 
 def test_closure_wrenches_by_hand_statics(loop_massless):
@@ -178,7 +178,7 @@ def test_twelve_second_motion_keeps_the_loops_closed(loop):
         efforts += 40.0 * (loop.actuator_rates(qd, vd) - v_tree[ACTUATED])
 
         def rate(x, y, efforts=efforts):
-            return y, loop.forward_dynamics(x, y, efforts)
+            return y, loop.tree_forward_dynamics(x, y, efforts)
 
         q_tree, v_tree = rk4_step(rate, q_tree, v_tree, dt)
         if k % 50 == 49:
@@ -203,7 +203,7 @@ def test_unactuated_loop_conserves_energy(loop):
         return loop.kinetic_energy(x, y) + loop.potential_energy(x)
 
     def rate(x, y):
-        return y, loop.forward_dynamics(x, y, np.zeros(5), check_limits=False)
+        return y, loop.tree_forward_dynamics(x, y, np.zeros(5), check_limits=False)
 
     e0, pe0, dt, drift = energy(q_tree, v_tree), loop.potential_energy(q_tree), 1e-3, 0.0
     for _ in range(1500):
@@ -229,7 +229,7 @@ def test_invalid_parameters_and_settings_are_refused():
         load_closed_loop(max_iter=0)
     with pytest.raises(InvalidInput, match=r"refinements must be None or an integer ≥ 0, got -1"):
         load_closed_loop(refinements=-1)
-    with pytest.raises(InvalidInput, match=r"accuracy must be numeric, got 'tight'"):
+    with pytest.raises(InvalidInput, match=r"accuracy must (be numeric|hold real numbers), got .*'tight'"):
         load_closed_loop(accuracy="tight")  # type: ignore[arg-type]
     with pytest.raises(InvalidInput, match=r"mu must be finite"):
         load_closed_loop(mu=math.inf)
@@ -248,15 +248,15 @@ def test_dynamics_refuse_bad_input(loop):
     bad = q_tree.copy()
     bad[0] = 3.0
     with pytest.raises(JointLimitViolation, match=r"X1 = 3\.0 m is outside the screw stroke \[-0\.48, 2\.08\] m"):
-        loop.forward_dynamics(bad, np.zeros(11), np.zeros(5))
+        loop.tree_forward_dynamics(bad, np.zeros(11), np.zeros(5))
     bad = q_tree.copy()
     bad[8] = 1.5
     with pytest.raises(JointLimitViolation, match=r"phi3 = 1\.5 m"):
-        loop.forward_dynamics(bad, np.zeros(11), np.zeros(5))
+        loop.tree_forward_dynamics(bad, np.zeros(11), np.zeros(5))
     with pytest.raises(InvalidInput, match=r"efforts must have shape \(5,\), got shape \(11,\)"):
-        loop.forward_dynamics(q_tree, np.zeros(11), np.zeros(11))
+        loop.tree_forward_dynamics(q_tree, np.zeros(11), np.zeros(11))
     with pytest.raises(InvalidInput, match=r"v_tree must be finite; entry \(3,\) is nan"):
-        loop.forward_dynamics(q_tree, np.array([0, 0, 0, np.nan, 0, 0, 0, 0, 0, 0, 0]), np.zeros(5))
+        loop.tree_forward_dynamics(q_tree, np.array([0, 0, 0, np.nan, 0, 0, 0, 0, 0, 0, 0]), np.zeros(5))
     with pytest.raises(InvalidInput, match=r"a must have shape \(5,\)"):
         loop.constraint_forces(np.zeros(5) + 0.1, np.zeros(5), np.zeros(4))
     with pytest.raises(InvalidInput, match=r"q_tree must have shape \(11,\)"):
@@ -276,7 +276,7 @@ def test_baumgarte_stabilisation_closes_an_opened_loop_at_the_set_rate():
     e0, dt = loop.closure_residual(q_tree).position[0], 1e-3
 
     def rate(x, y):
-        return y, loop.forward_dynamics(x, y, np.zeros(5))
+        return y, loop.tree_forward_dynamics(x, y, np.zeros(5))
 
     for _ in range(300):
         q_tree, v_tree = rk4_step(rate, q_tree, v_tree, dt)
@@ -344,5 +344,76 @@ def test_massless_legs_forward_dynamics_stays_exact_beyond_the_limits_lissajous_
     v, a = np.array([0.3, -0.2, 0.1, 0.5, 0.4]), np.array([0.1, 0.2, -0.3, 0.4, 0.5])
     q_tree, v_tree, a_tree = loop_massless.tree_state(q, v, a, check_limits=False)
     efforts = loop_massless.inverse_dynamics(q, v, a, check_limits=False)
-    a_back = loop_massless.forward_dynamics(q_tree, v_tree, efforts, check_limits=False)
+    a_back = loop_massless.tree_forward_dynamics(q_tree, v_tree, efforts, check_limits=False)
     np.testing.assert_allclose(a_back, a_tree, rtol=0, atol=1e-9 * np.abs(a_tree).max())
+
+
+# -- forward dynamics in the serial coordinates, and the tree-level accuracy bound ----------
+@given(q=in_limit_q(), v=any_v(), a=any_v())
+@settings(max_examples=30)
+def test_forward_dynamics_takes_the_coordinates_inverse_dynamics_returns(q, v, a):
+    """FD(q, v, ID(q, v, a)) = a in φ1..φ5, with serial friction (both include it), and the
+    tree-level FD agrees with it on the loop-consistent state (frictionless, net efforts)."""
+    b, fc = np.array([40.0, 5.0, 30.0, 2.0, 1.0]), np.array([10.0, 2.0, 8.0, 0.5, 0.3])
+    lossy = _lossy_loop(tuple(b), tuple(fc))
+    efforts = lossy.inverse_dynamics(q, v, a)
+    np.testing.assert_allclose(lossy.forward_dynamics(q, v, efforts), a, rtol=0, atol=1e-9 * max(1.0, np.abs(a).max()))
+    q_tree, v_tree, _ = lossy.tree_state(q, v, a)
+    tau_f = b * v + fc * np.tanh(v / 0.01)  # serial friction, written out
+    net = efforts - np.concatenate([np.linalg.solve(screw_jacobian(q[1], REFERENCE.L3).T, tau_f[:2]), tau_f[2:]])
+    a_tree = lossy.tree_forward_dynamics(q_tree, v_tree, net)
+    np.testing.assert_allclose(a_tree[6:], a, rtol=0, atol=1e-7 * max(1.0, np.abs(a).max()))
+
+
+_LOSSY: dict = {}
+
+
+def _lossy_loop(b, fc):
+    if (b, fc) not in _LOSSY:
+        _LOSSY[(b, fc)] = load_closed_loop(REFERENCE.replace(viscous_friction=b, coulomb_friction=fc))
+    return _LOSSY[(b, fc)]
+
+
+@pytest.mark.parametrize("degrees", [-86.0, 88.0, 89.0, 89.8])
+def test_serial_forward_dynamics_stays_exact_up_to_the_singularity(loop_massless, degrees):
+    """Issue 16.9: beyond the strokes (limits off) the tree-level solve went wrong (1e-2 at 88°);
+    the reduced dynamics in φ1..φ5 inverts inverse dynamics to ~1e-10 up to 89.8°."""
+    q = np.array([0.8, math.radians(degrees), 0.6, 0.4, -0.2])
+    v, a = np.array([0.3, -0.2, 0.1, 0.5, 0.4]), np.array([0.1, 0.2, -0.3, 0.4, 0.5])
+    for machine in (loop_massless, load_closed_loop()):
+        efforts = machine.inverse_dynamics(q, v, a, check_limits=False)
+        back = machine.forward_dynamics(q, v, efforts, check_limits=False)
+        np.testing.assert_allclose(back, a, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize(("massless", "bound_deg"), [(False, 85.0), (True, 75.0)])
+def test_tree_forward_dynamics_refuses_beyond_its_accuracy_bound(loop, loop_massless, massless, bound_deg):
+    """Inside the bound (0.2° short of it) the tree solve meets 1e-8 relative against ID; 0.2° past
+    it the call is refused naming the angle and the bound (it would be silently wrong further out)."""
+    machine = loop_massless if massless else loop
+    assert machine.tree_fd_max_phi2 == pytest.approx(math.radians(bound_deg), abs=1e-15)
+    v, a = np.array([0.3, -0.2, 0.1, 0.5, 0.4]), np.array([0.1, 0.2, -0.3, 0.4, 0.5])
+    for sign in (1.0, -1.0):
+        q = np.array([0.8, sign * math.radians(bound_deg - 0.2), 0.6, 0.4, -0.2])
+        q_tree, v_tree, _ = machine.tree_state(q, v, a, check_limits=False)
+        efforts = machine.inverse_dynamics(q, v, a, check_limits=False)
+        a_back = machine.tree_forward_dynamics(q_tree, v_tree, efforts, check_limits=False)
+        np.testing.assert_allclose(a_back[6:], a, rtol=0, atol=1e-8 * np.abs(a).max())
+        q[1] = sign * math.radians(bound_deg + 0.2)
+        q_tree, v_tree, _ = machine.tree_state(q, v, a, check_limits=False)
+        with pytest.raises(SingularConfiguration,
+                           match=rf"phi2 = -?[0-9.]+ rad \(-?{bound_deg + 0.2:.4g}°\) is beyond the accuracy bound .*"
+                                 rf"\(-?{bound_deg:.4g}°\)"):
+            machine.tree_forward_dynamics(q_tree, v_tree, efforts, check_limits=False)
+        with pytest.raises(SingularConfiguration, match=r"beyond the accuracy bound"):
+            machine.constrained_dynamics(q_tree, v_tree, efforts, check_limits=False)
+
+
+def test_the_generic_core_reproduces_the_closed_form_dynamics(loop):
+    """loop.core (generic M, h, ID in φ1..φ5) against serial_model() (the closed-form stack)."""
+    q, v, a = np.array([0.5, 0.3, 0.6, 0.4, -0.2]), np.array([0.3, -0.2, 0.1, 0.5, 0.4]), np.ones(5)
+    view = loop.serial_model()
+    np.testing.assert_allclose(loop.core.mass_matrix(q), view.mass_matrix(q), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(loop.core.nonlinear_effects(q, v), view.nonlinear_effects(q, v), rtol=1e-12, atol=1e-10)
+    np.testing.assert_allclose(loop.core.inverse_dynamics(q, v, a), loop.inverse_dynamics(q, v, a), rtol=1e-12,
+                               atol=1e-9)

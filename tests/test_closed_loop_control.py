@@ -106,7 +106,7 @@ def test_dynamics_identities_and_pinocchio_constrained_solver(loop, view, q, v, 
     np.testing.assert_allclose(view.inverse_dynamics(q, v, a_view), tau, rtol=0, atol=1e-9 * scale)
     q_tree, v_tree, _ = loop.tree_state(q, v, np.zeros(5))
     forces = np.linalg.solve(screw_jacobian(q[1], REFERENCE.L3).T, tau[:2])
-    a_tree = loop.forward_dynamics(q_tree, v_tree, np.concatenate([forces, tau[2:]]))
+    a_tree = loop.tree_forward_dynamics(q_tree, v_tree, np.concatenate([forces, tau[2:]]))
     np.testing.assert_allclose(a_view, a_tree[6:], rtol=0, atol=1e-8 * max(1.0, np.abs(a_view).max()))
     assert view.kinetic_energy(q, v) == pytest.approx(loop.kinetic_energy(q_tree, v_tree), rel=1e-12, abs=1e-12)
 

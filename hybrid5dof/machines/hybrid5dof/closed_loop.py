@@ -5,8 +5,17 @@ The tree of ``hybrid5dof.robot.build_full_model`` (11 joints, order
 marker frames ``loop_i_nut_side`` and ``loop_i_rod_side``. The motors drive
 ``u = [X1, X2, φ3, φ4, φ5]``; their efforts are ``[F1, F2, τ3, τ4, τ5]`` (N, N, N, N·m, N·m).
 
-* Forward dynamics: Pinocchio's ``constraintDynamics`` with Baumgarte stabilisation
-  (see :mod:`hybrid5dof.loop_dynamics` for the treatment of massless bodies).
+It is data for the generic core :mod:`hybrid5dof.constrained` (:attr:`ClosedLoopRobot.core`, a
+:class:`~hybrid5dof.constrained.ClosedLoopMachine`): the tree, the closures, the actuated joints
+and the independent coordinates φ1..φ5 (:class:`~.loop_kinematics.HybridClosureMap`, closed form).
+
+* :meth:`ClosedLoopRobot.forward_dynamics` ``(q, q̇, efforts) → q̈`` and
+  :meth:`~ClosedLoopRobot.inverse_dynamics` ``(q, q̇, q̈) → efforts`` take the same serial
+  coordinates (5,) and invert each other (friction included).
+* :meth:`~ClosedLoopRobot.tree_forward_dynamics`: the tree-level constrained solve a plant
+  integrates (Pinocchio's ``constraintDynamics`` with Baumgarte stabilisation, 11-vectors; see
+  :mod:`hybrid5dof.constrained.regularisation` for the massless bodies). It refuses
+  ``|φ2| >`` :data:`TREE_FD_MAX_PHI2`, beyond which its accuracy bound does not hold.
 * Inverse dynamics: RNEA on the tree at the loop-consistent motion, projected on the loop's
   velocity map, ``efforts = Sᵀ τ_tree`` (virtual work; the passive joints carry no effort).
 * :meth:`ClosedLoopRobot.serial_model`: the same dynamics in the serial coordinates, with
@@ -15,10 +24,14 @@ marker frames ``loop_i_nut_side`` and ``loop_i_rod_side``. The motors drive
 >>> loop = load_closed_loop()
 >>> loop.inverse_dynamics([0.5, 0.1, 0.6, 0, 0], [0] * 5, [0] * 5).shape
 (5,)
+>>> q = [0.5, 0.1, 0.6, 0, 0]
+>>> loop.forward_dynamics(q, [0] * 5, loop.inverse_dynamics(q, [0] * 5, [1] * 5)).round(9)
+array([1., 1., 1., 1., 1.])
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -26,32 +39,39 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from ..._checks import as_finite_float, as_vector
-from ...dynamics import fast_triple, fast_vector
-from ...errors import InvalidInput, JointLimitViolation
+from ...constrained import ClosedLoopMachine, ClosureResidual, ConstrainedTree
+from ...dynamics import JointFriction, fast_triple, fast_vector
+from ...errors import InvalidInput, JointLimitViolation, SingularConfiguration
 from . import loop_kinematics as lk
-from .loop_dynamics import LOOP_FRAMES, LoopModel, build_loop_model, constraint_jacobian, selection_matrix
+from .loop_dynamics import build_loop_model, constraint_jacobian, selection_matrix
 from .loop_serial import SerialLoopDynamics, check_serial_mass_matrix
 from .parallel import screw_forces
 from .params import REFERENCE, Params
 
-__all__ = ["ClosedLoopRobot", "ClosureResidual", "ConstraintForces", "LoopState", "load_closed_loop"]
+__all__ = [
+    "TREE_FD_MAX_PHI2",
+    "TREE_FD_RELATIVE_ACCURACY",
+    "ClosedLoopRobot",
+    "ClosureResidual",
+    "ConstraintForces",
+    "LoopState",
+    "load_closed_loop",
+]
 
 Array = NDArray[np.float64]
 _TREE_SHAPE, _SERIAL_SHAPE, _EFFORT_SHAPE = (11,), (5,), (5,)
 _ACTUATED = list(lk.ACTUATED_INDEX)
 _X1, _X2 = lk.TREE_JOINTS.index("X1"), lk.TREE_JOINTS.index("X2")
 
-
-class ClosureResidual(NamedTuple):
-    """Mismatch of the two marker frames of each leg.
-
-    Attributes:
-        position: distance between the markers of leg 1 and leg 2, shape (2,) [m].
-        angle: rotation angle between the markers of leg 1 and leg 2, shape (2,) [rad].
-    """
-
-    position: Array
-    angle: Array
+#: Largest |φ2| [rad] (85°) where the tree-level forward dynamics keeps its accuracy bound
+#: (:data:`TREE_FD_RELATIVE_ACCURACY`) with the legs' masses; beyond it the constrained solve
+#: degrades fast (measured 4e-7 at 86°, 7e-3 at 88°, ~1 at 89°).
+TREE_FD_MAX_PHI2 = math.radians(85.0)
+#: The same with massless legs (``nut_block_mass = 0``, ε = 1e-3 on the actuated nuts): 75°
+#: (measured 5e-9 at 75°, 2e-6 at 80°, 7e-2 at 85°).
+TREE_FD_MAX_PHI2_MASSLESS_LEGS = math.radians(75.0)
+#: Relative accuracy of the tree-level forward dynamics inside its |φ2| bound (measured ≤ 7e-9).
+TREE_FD_RELATIVE_ACCURACY = 1e-8
 
 
 class ConstraintForces(NamedTuple):
@@ -95,8 +115,12 @@ class ClosedLoopRobot:
 
     Attributes:
         params: the parameter set.
+        core: the machine in the generic core (:class:`~hybrid5dof.constrained.ClosedLoopMachine`):
+            reduced M, h, g, forward and inverse dynamics in φ1..φ5.
+        tree_fd_max_phi2: the |φ2| bound [rad] of :meth:`tree_forward_dynamics`.
         model, data: Pinocchio tree (nq = nv = 11) and its data.
         constraint_models, constraint_datas: the two CONTACT_6D closures (``pin.RigidConstraintModel``).
+        closures: the same as data (:data:`~.loop_dynamics.LOOP_CLOSURES`).
         prox: ``pin.ProximalSettings`` of the forward-dynamics solve.
         B: actuation matrix (11×5), ``τ_tree = B · efforts``.
     """
@@ -105,17 +129,23 @@ class ClosedLoopRobot:
     actuated_joints = lk.ACTUATED_JOINTS
     passive_joints = lk.PASSIVE_JOINTS
 
-    def __init__(self, loop: LoopModel, params: Params) -> None:
+    def __init__(self, loop: ConstrainedTree, params: Params) -> None:
         self._loop = loop
+        self.core = ClosedLoopMachine(
+            loop, lk.HybridClosureMap(params), lk.ACTUATED_INDEX, name="hybrid5dof",
+            friction=JointFriction.from_params(params),
+        )
+        massless_legs = bool(loop.regularisation[_X1] or loop.regularisation[_X2])
+        self.tree_fd_max_phi2 = TREE_FD_MAX_PHI2_MASSLESS_LEGS if massless_legs else TREE_FD_MAX_PHI2
         self.params = params
         self.model = loop.model
         self.data = loop.data
+        self.closures = loop.closures
         self.constraint_models = loop.constraint_models
         self.constraint_datas = loop.constraint_datas
         self.prox = loop.prox
         self.B = selection_matrix()
         self._serial_model: SerialLoopDynamics | None = None
-        self._frame_ids = [(self.model.getFrameId(a), self.model.getFrameId(b)) for a, b in LOOP_FRAMES]
 
     def __repr__(self) -> str:
         return f"ClosedLoopRobot(nq_tree=11, actuated={list(self.actuated_joints)})"
@@ -187,20 +217,13 @@ class ClosedLoopRobot:
         return q
 
     def closure_residual(self, q_tree: Any) -> ClosureResidual:
-        """Distance [m] and angle [rad] between the two marker frames of each leg.
+        """Distance [m] and angle [rad] between the two marker frames of each leg, shape (2,) each.
 
         Computed from Pinocchio's frame placements (independent of the closed-form loop
         formulas): the relative placement ``M = oMnutᵀ·oMrod``, position ``‖M.p‖``, angle
         ``‖log3(M.R)‖``.
         """
-        q = as_vector(q_tree, 11, "q_tree")
-        pin.framesForwardKinematics(self.model, self.data, q)
-        position, angle = np.zeros(2), np.zeros(2)
-        for leg, (nut_side, rod_side) in enumerate(self._frame_ids):
-            relative = self.data.oMf[nut_side].actInv(self.data.oMf[rod_side])
-            position[leg] = np.linalg.norm(relative.translation)
-            angle[leg] = np.linalg.norm(pin.log3(relative.rotation))
-        return ClosureResidual(position, angle)
+        return self._loop.residuals(as_vector(q_tree, 11, "q_tree"))
 
     def to_serial(self, q_tree: Any, v_tree: Any) -> tuple[Array, Array]:
         """``(q, v)`` (5,) each of the equivalent serial chain: the φ1..φ5 joints of the tree."""
@@ -213,10 +236,23 @@ class ClosedLoopRobot:
         return constraint_jacobian(self._loop, as_vector(q_tree, 11, "q_tree"))
 
     # -- dynamics ------------------------------------------------------------------------
+    def _check_tree_fd(self, q_tree: Any, check_limits: bool) -> Array:
+        q = self._check_tree(q_tree, check_limits)
+        phi2, bound = float(q[7]), self.tree_fd_max_phi2
+        if not abs(phi2) <= bound:
+            raise SingularConfiguration(
+                f"phi2 = {phi2!r} rad ({math.degrees(phi2):.4g}°) is beyond the accuracy bound of the tree-level "
+                f"forward dynamics, |phi2| ≤ {bound:.6g} rad ({math.degrees(bound):.4g}°), "
+                f"inside which its relative error is ≤ {TREE_FD_RELATIVE_ACCURACY:g} (near the 90° singularity the "
+                "constrained solve degrades); forward_dynamics(q, v, efforts) in serial coordinates stays exact "
+                "up to 89.9°"
+            )
+        return q
+
     def constrained_dynamics(
         self, q_tree: Any, v_tree: Any, efforts: Any, *, check_limits: bool = True
     ) -> tuple[Array, Array]:
-        """Accelerations ``a_tree`` (11,) and closure wrenches λ (12,) for actuator efforts.
+        """Tree accelerations ``a_tree`` (11,) and closure wrenches λ (12,) for actuator efforts.
 
         Args:
             q_tree: tree configuration (11,).
@@ -227,33 +263,57 @@ class ClosedLoopRobot:
         Raises:
             InvalidInput: wrong shape, NaN or inf in an argument.
             JointLimitViolation: out of range (unless ``check_limits=False``).
+            SingularConfiguration: ``|φ2|`` beyond :attr:`tree_fd_max_phi2` (also with
+                ``check_limits=False``): the solve would not meet its accuracy bound there.
             SimulationDiverged: the constrained solver returned a non-finite acceleration
                 (the message names the state).
         """
-        q = self._check_tree(q_tree, check_limits)
+        q = self._check_tree_fd(q_tree, check_limits)
         v = fast_vector(v_tree, _TREE_SHAPE, "v_tree")
         tau = np.zeros(11)
         tau[_ACTUATED] = fast_vector(efforts, _EFFORT_SHAPE, "efforts")  # B · efforts without the matmul
         return self._loop.forward_dynamics(q, v, tau)
 
-    def forward_dynamics(self, q_tree: Any, v_tree: Any, efforts: Any, *, check_limits: bool = True) -> Array:
-        """Constrained tree accelerations ``a_tree`` (11,) for actuator efforts (5,).
+    def tree_forward_dynamics(self, q_tree: Any, v_tree: Any, efforts: Any, *, check_limits: bool = True) -> Array:
+        """Constrained tree accelerations ``a_tree`` (11,) for actuator efforts (5,): what a plant integrates.
 
         Same arguments and errors as :meth:`constrained_dynamics`, without copying λ out. The
         tree is frictionless: ``efforts`` are net of the joint friction of ``params`` (the
-        simulator subtracts it), so ``forward_dynamics(inverse_dynamics(...))`` returns the
-        acceleration only when friction is zero.
+        simulator subtracts it).
 
-        Accuracy: ~1e-11 relative inside the φ2 limits and up to |φ2| ≈ 70°. With massless legs
-        (``nut_block_mass = 0``) the fictitious-inertia refinement converges slowly near the
-        singularity: measured 2e-9 at 75°, 1e-6 at 80°, 1e-2 at 85° (``check_limits=False``);
-        pass ``refinements=10`` to :func:`load_closed_loop` there (8e-6 at 85°).
+        Accuracy: relative error ≤ :data:`TREE_FD_RELATIVE_ACCURACY` for ``|φ2| ≤``
+        :attr:`tree_fd_max_phi2` (85°; 75° with massless legs, ``nut_block_mass = 0``, whose
+        fictitious-inertia refinement converges slowly near the singularity); beyond it the call
+        is refused with :class:`SingularConfiguration` naming the angle and the bound.
         """
-        q = self._check_tree(q_tree, check_limits)
+        q = self._check_tree_fd(q_tree, check_limits)
         v = fast_vector(v_tree, _TREE_SHAPE, "v_tree")
         tau = np.zeros(11)
         tau[_ACTUATED] = fast_vector(efforts, _EFFORT_SHAPE, "efforts")
         return self._loop.accelerations(q, v, tau)
+
+    def forward_dynamics(self, q: Any, v: Any, efforts: Any, *, check_limits: bool = True) -> Array:
+        """Serial accelerations ``q̈ = [φ̈1..φ̈5]`` (5,) for actuator efforts ``[F1, F2, τ3, τ4, τ5]`` (5,).
+
+        The inverse of :meth:`inverse_dynamics` (the same coordinates, the serial joint friction of
+        ``params`` included): the reduced dynamics ``M q̈ + h = Gᵀ B efforts`` with
+        ``M = Gᵀ M_tree G`` of the generic core. Exact up to the singularity (|φ2| < 89.9°; measured
+        relative error of FD ∘ ID ≤ 2e-13 at 89.5°).
+
+        Args:
+            q: ``[φ1..φ5]`` (5,) [m, rad, m, rad, rad]; v: its rates (5,).
+            efforts: ``[F1, F2, τ3, τ4, τ5]`` (N, N, N, N·m, N·m).
+            check_limits: refuse ``q`` outside the joint limits or screw strokes.
+
+        Raises:
+            InvalidInput: wrong shape, NaN or inf.
+            JointLimitViolation: out of range (unless ``check_limits=False``).
+            SingularConfiguration: ``|φ2| ≥ 89.9°`` (also with ``check_limits=False``).
+        """
+        q, v, tau = fast_triple(q, v, efforts, _SERIAL_SHAPE, _SERIAL_SHAPE, "efforts")
+        if check_limits:
+            lk.check_serial_limits(q[None, :], self.params)
+        return self.core.forward_dynamics(q, v, tau)
 
     def tree_inverse_dynamics(self, q: Any, v: Any, a: Any, *, check_limits: bool = True) -> Array:
         """RNEA efforts of every tree joint (11,) at the loop-consistent motion of serial ``q, v, a``."""
@@ -315,7 +375,10 @@ class ClosedLoopRobot:
 
     # -- energy --------------------------------------------------------------------------
     def kinetic_energy(self, q_tree: Any, v_tree: Any) -> float:
-        """Kinetic energy of the tree (J) (``pin.computeKineticEnergy``; armature not included)."""
+        """Kinetic energy of the tree state (J) (``pin.computeKineticEnergy``; armature not included).
+
+        Tree coordinates (11,) each; ``core.kinetic_energy(q, v)`` is the same in φ1..φ5 (armature included).
+        """
         q = as_vector(q_tree, 11, "q_tree")
         return float(pin.computeKineticEnergy(self.model, self.data, q, as_vector(v_tree, 11, "v_tree")))
 

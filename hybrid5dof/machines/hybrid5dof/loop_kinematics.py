@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..._checks import as_batch, as_finite_float, as_vector
+from ...constrained import ClosureMap
 from ...errors import JointLimitViolation, SingularConfiguration
 from ._resolve import resolve_params
 from .parallel import SINGULAR_PHI2, equivalent_joints, nut_positions
@@ -40,7 +41,9 @@ __all__ = [
     "ACTUATED_INDEX",
     "ACTUATED_JOINTS",
     "PASSIVE_JOINTS",
+    "SERIAL_INDEX",
     "TREE_JOINTS",
+    "HybridClosureMap",
     "actuator_configuration",
     "actuator_rates",
     "actuator_velocity_bias",
@@ -69,6 +72,8 @@ PASSIVE_JOINTS = ("beta1", "s1", "beta2", "s2", "phi1", "phi2")
 _IDX = {name: i for i, name in enumerate(TREE_JOINTS)}
 #: Column of ``B`` (11×5) = the tree index of each actuated joint.
 ACTUATED_INDEX = tuple(_IDX[n] for n in ACTUATED_JOINTS)
+#: Tree index of each serial coordinate φ1..φ5 (the machine's independent coordinates).
+SERIAL_INDEX = tuple(_IDX[n] for n in JOINT_NAMES)
 
 
 def check_serial_limits(q: Array, params: Params) -> None:
@@ -332,3 +337,40 @@ def actuator_configuration(
     if check_limits:
         check_serial_limits(q[None, :], p)
     return q
+
+
+class HybridClosureMap(ClosureMap):
+    """The machine's independent coordinates φ1..φ5 for :mod:`hybrid5dof.constrained`, in closed form.
+
+    Its singularity rule is :func:`check_not_singular` (``|φ2| ≥`` :data:`~.parallel.SINGULAR_PHI2`).
+
+    Args:
+        params: the parameter set (L3).
+    """
+
+    n = 5
+    names = JOINT_NAMES
+    independent = SERIAL_INDEX
+
+    def __init__(self, params: Params) -> None:
+        self.params = params
+
+    def check_singular(self, q: Array) -> None:
+        """Raise :class:`SingularConfiguration` if ``|φ2| ≥ 89.9°``."""
+        check_not_singular(q[None, :])
+
+    def tree_configuration(self, q: Array) -> Array:
+        """``q_tree`` (11,), closed form (SPEC §4)."""
+        return serial_tree_motion(q, q, q, self.params)[0]
+
+    def velocity_map(self, q: Array) -> Array:
+        """``G`` (11×5), closed form."""
+        return serial_velocity_map(q, self.params)
+
+    def velocity_bias(self, q: Array, v: Array) -> Array:
+        """``Ġ q̇`` (11,), closed form."""
+        return serial_velocity_bias(q, v, self.params)
+
+    def tree_motion(self, q: Array, v: Array, a: Array) -> tuple[Array, Array, Array]:
+        """``(q_tree, G q̇, G q̈ + Ġ q̇)``, closed form in one pass."""
+        return serial_tree_motion(q, v, a, self.params)

@@ -1,0 +1,82 @@
+"""The five-bar as a closed-loop machine: :func:`load_five_bar`, :class:`FiveBarHooks`.
+
+>>> bar = load_five_bar()
+>>> bar.inverse_dynamics([2.0944, 1.0472], [0, 0], [0, 0]).shape   # [τ1, τ2] holding it still
+(2,)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..._checks import as_finite_float, as_vector
+from ...constrained import ClosedLoopMachine, build_constrained_tree
+from ...errors import InvalidInput, SingularConfiguration
+from ...machine import MachineHooks
+from .closure import CLOSURE, FiveBarClosureMap
+from .description import build_tree
+from .params import REFERENCE, FiveBarParams
+
+__all__ = ["FiveBarHooks", "load_five_bar"]
+
+Array = NDArray[np.float64]
+
+
+class FiveBarHooks(MachineHooks):
+    """What the five-bar adds to the generic layers: its name and its valid region."""
+
+    name = "five_bar"
+
+    def __init__(self, closure_map: FiveBarClosureMap) -> None:
+        self._map = closure_map
+
+    def leaves_valid_region(self, q: Array) -> str | None:
+        """The singularity rule's message if θ = ``q`` (2,) is refused, else ``None``."""
+        try:
+            self._map.check_singular(np.asarray(q, dtype=float))
+        except SingularConfiguration as exc:
+            return str(exc)
+        return None
+
+
+def load_five_bar(
+    params: FiveBarParams | None = None,
+    *,
+    baumgarte: tuple[float, float] = (100.0, 20.0),
+    accuracy: float = 1e-12,
+    mu: float = 1e-8,
+    max_iter: int = 5,
+) -> ClosedLoopMachine:
+    """Build the five-bar closed-loop machine (independent coordinates θ = [θ1, θ2], actuators at A1, A2).
+
+    Args:
+        params: the five-bar's numbers; the issue's reference when ``None``.
+        baumgarte: (Kp [1/s²], Kd [1/s]) of the tree-level closure stabilisation, both ≥ 0.
+        accuracy, mu, max_iter: proximal settings of the tree-level solve (μ > 0: the point contact
+            of a planar loop is redundant out of the plane).
+
+    Raises:
+        InvalidInput: a bad ``params`` type or solver setting.
+    """
+    p = REFERENCE if params is None else params
+    if not isinstance(p, FiveBarParams):
+        raise InvalidInput(f"params must be a FiveBarParams, got {type(p).__name__}")
+    kp, kd = (float(x) for x in as_vector(baumgarte, 2, "baumgarte"))
+    if kp < 0.0 or kd < 0.0:
+        raise InvalidInput(f"baumgarte gains (Kp, Kd) must be ≥ 0, got ({kp}, {kd})")
+    if not as_finite_float(mu, "mu") > 0.0 or not as_finite_float(accuracy, "accuracy") > 0.0:
+        raise InvalidInput(f"mu and accuracy must be > 0, got mu={mu!r}, accuracy={accuracy!r}")
+    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
+        raise InvalidInput(f"max_iter must be an integer ≥ 1, got {max_iter!r}")
+    model = build_tree(p)
+    closure_map = FiveBarClosureMap(model, p)
+    actuated = closure_map.independent  # θ1, θ2 are the motors' joints
+    tree = build_constrained_tree(
+        model, (CLOSURE,), actuated, kp=kp, kd=kd, accuracy=float(accuracy), mu=float(mu), max_iter=int(max_iter),
+        probe=closure_map.tree_configuration(np.radians([120.0, 60.0])), name="five-bar",
+    )
+    machine = ClosedLoopMachine(tree, closure_map, actuated, name="five_bar", hooks=FiveBarHooks(closure_map))
+    machine.params = p  # type: ignore[attr-defined]
+    return machine
+
