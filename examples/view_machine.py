@@ -21,6 +21,7 @@ from hybrid5dof.viz import export_html, export_scene_html
 
 def main(out_dir: str = "out/view") -> None:
     out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)  # the exports write files into an existing directory
     q = np.array([0.8, np.radians(20.0), 0.7, np.radians(30.0), np.radians(40.0)])
     print(export_scene_html(q, out / "machine.html"))
     saddle = trajectory.saddle()

@@ -12,8 +12,41 @@ from .errors import InvalidInput
 __all__ = ["as_batch", "as_finite_array", "as_finite_float", "as_float_array", "as_matrix", "as_vector", "positive_int"]
 
 
+#: numpy dtype kinds that are real numbers (signed, unsigned integers, floats); bool, complex,
+#: strings, bytes, dates are refused: ``"1.5"`` or ``True`` as a joint value is a slip, and
+#: converting a complex number to float silently drops its imaginary part.
+_REAL_KINDS = frozenset("iuf")
+
+
+def _refused_entry(value: Any) -> Any:
+    """The first entry of ``value`` (a scalar or nested sequences) that is not a real number, else None."""
+    stack = [value]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, (str, bytes, bool, complex, np.bool_, np.complexfloating)):
+            return item
+        if isinstance(item, np.ndarray):
+            if item.dtype.kind in _REAL_KINDS:
+                continue
+            if item.dtype.kind != "O":
+                return item.flat[0] if item.size else item
+            stack.extend(item.tolist() if item.ndim else [item.item()])
+        elif isinstance(item, (list, tuple)):
+            stack.extend(item)
+    return None
+
+
 def as_float_array(value: Any, name: str) -> NDArray[np.float64]:
-    """``value`` as a float array of its own shape (NaN and inf kept), else :class:`InvalidInput` naming ``name``."""
+    """``value`` as a float array of its own shape (NaN and inf kept), else :class:`InvalidInput` naming ``name``.
+
+    Only real numbers pass: strings (even numeric ones), bools and complex numbers are refused.
+    """
+    if not (isinstance(value, np.ndarray) and value.dtype.kind in _REAL_KINDS):
+        refused = _refused_entry(value)
+        if refused is not None:
+            entry = "" if refused is value else f": {type(refused).__name__} {refused!r:.40} is not a real number"
+            raise InvalidInput(f"{name} must be numeric, got {value!r:.80}{entry} (strings, bools and complex "
+                               "numbers are refused)")
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:

@@ -333,7 +333,11 @@ def nonlinear_effects_batch(robot: Robot, Q: Any, V: Any) -> Array:
 def kinetic_energy_batch(robot: Robot, Q: Any, V: Any) -> Array:
     """Kinetic energy ½ vᵀ M(q) v [J] (rotor inertia included) for N states, shape (N,)."""
     (Q, V), batched = _batches(robot, Q=(Q, robot.nq), V=(V, robot.nv))
-    return _unbatch(_loop(pin.computeKineticEnergy, robot, (), Q, V), batched)
+    energy = _loop(pin.computeKineticEnergy, robot, (), Q, V)
+    if not np.isfinite(energy).all():  # ½ vᵀ M v overflowed: refuse like the dynamics
+        k = int(np.flatnonzero(~np.isfinite(energy))[0])
+        check_finite_output(energy[k : k + 1], f"the kinetic energy of state {k}", Q[k], V[k])
+    return _unbatch(energy, batched)
 
 
 def potential_energy_batch(robot: Robot, Q: Any) -> Array:

@@ -15,6 +15,7 @@ __all__ = [
     "InvalidParameters",
     "JointLimitViolation",
     "ModelError",
+    "OutputError",
     "SimulationDiverged",
     "SingularConfiguration",
     "UnreachablePose",
@@ -64,3 +65,7 @@ class SimulationDiverged(Hybrid5dofError, RuntimeError):
 
 class ViewerError(Hybrid5dofError, RuntimeError):
     """The meshcat viewer could not be started, joined, or exported."""
+
+
+class OutputError(Hybrid5dofError, OSError):
+    """An output (file or directory) cannot be written; the message names the path and the reason."""

@@ -294,12 +294,30 @@ class Robot:
         q, v, tau = fast_triple(q, v, tau, self._q_shape, self._v_shape, "tau")
         if not self.friction.is_zero:
             tau = tau - self.friction.torque(v)
-        return check_finite_output(pin.aba(self.model, self.data, q, v, tau), "forward dynamics", q, v)
+        acc = pin.aba(self.model, self.data, q, v, tau)
+        if acc.dtype.kind == "f" and not np.isfinite(acc).all():
+            self._refuse_singular_mass()
+        return check_finite_output(acc, "forward dynamics", q, v)
+
+    def _refuse_singular_mass(self) -> None:
+        """Raise :class:`ModelError` naming a moving joint that carries no mass (M(q) singular), if any."""
+        from .urdf_loader import massless_joints
+
+        massless = massless_joints(self.model)
+        if massless:
+            joint, links = massless[0]
+            raise ModelError(
+                f"forward dynamics of {self.name!r} is undefined: joint {joint!r} moves no mass (links {links} have "
+                "no mass and the joint no rotor inertia), so the mass matrix is singular; give those links a mass"
+            )
 
     def kinetic_energy(self, q: Any, v: Any) -> float:
         """Kinetic energy T = ½ vᵀ M(q) v [J] (rotor inertia included)."""
         q, v = fast_pair(q, v, self._q_shape, self._v_shape)
-        return pin.computeKineticEnergy(self.model, self.data, q, v)  # a Python float
+        energy = pin.computeKineticEnergy(self.model, self.data, q, v)  # a Python float
+        if energy - energy != 0.0:  # NaN or inf: ½ vᵀ M v overflowed, as the dynamics would
+            check_finite_output(np.array([energy]), "the kinetic energy", q, v)
+        return energy
 
     def potential_energy(self, q: Any) -> float:
         """Gravitational potential energy V(q) = −Σ mᵢ g·cᵢ [J], with g = ``model.gravity``.

@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from tqdm.auto import tqdm
 
 from ._checks import as_batch, as_finite_float, positive_int
+from ._memory import check_memory
 from .errors import InvalidInput, ModelError
 from .joint_grid import finite_limits, grid_axes, joint_samples, limits_arg
 from .machines.hybrid5dof._resolve import resolve_params
@@ -37,6 +38,7 @@ from .robot import Robot
 __all__ = [
     "METHODS",
     "REPORT_GRID",
+    "VOXEL_BYTES_PER_POINT",
     "WorkspaceCloud",
     "contains",
     "cross_section",
@@ -84,6 +86,12 @@ class WorkspaceCloud:
     def bounds(self) -> tuple[Array, Array]:
         """Axis-aligned bounds ``(min, max)`` of the points [m], each shape (3,)."""
         return self.points.min(axis=0), self.points.max(axis=0)
+
+
+#: Bytes of one tool point (3 floats) in a :class:`WorkspaceCloud`.
+_POINT_BYTES = 24
+#: Working memory of :func:`voxel_count` per point [bytes]: scaled (3 floats), index (3 int64), key.
+VOXEL_BYTES_PER_POINT = 56
 
 
 def _chunks(total: int, chunk: int, progress: bool, desc: str) -> Iterator[tuple[int, int]]:
@@ -173,6 +181,8 @@ def sample_workspace(
             points = _closed_form_points(q3, params)  # type: ignore[arg-type]
             return WorkspaceCloud(points, n_samples, method, lo, hi)
         shape = tuple(len(a) for a in axes)
+        check_memory(n_samples * _POINT_BYTES, f"sample_workspace: a grid of {n_samples:,} samples",
+                     "use a coarser grid")
         out = np.empty((n_samples, 3))
         for start, stop in _chunks(n_samples, chunk, progress, "workspace grid"):
             index = np.unravel_index(np.arange(start, stop), shape)
@@ -181,6 +191,7 @@ def sample_workspace(
         return WorkspaceCloud(out, n_samples, method, lo, hi)
 
     count = positive_int(samples, "samples")
+    check_memory(count * _POINT_BYTES, f"sample_workspace: {count:,} samples", "use fewer samples")
     rng = np.random.default_rng(seed)
     out = np.empty((count, 3))
     for start, stop in _chunks(count, chunk, progress, "workspace samples"):
@@ -225,6 +236,7 @@ def voxel_count(points: Any, voxel: float) -> int:
     pts = _as_points(points)
     if pts.shape[0] == 0:
         return 0
+    check_memory(pts.shape[0] * VOXEL_BYTES_PER_POINT, f"voxel_count: {pts.shape[0]:,} points", "use fewer points")
     largest = float(np.max(np.abs(pts)))
     with np.errstate(over="ignore"):
         scaled = pts / h

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from ._checks import as_batch
+from ._io import output_file, writing
 from .errors import InvalidInput
 from .workspace import WorkspaceCloud
 
@@ -53,6 +54,7 @@ def plot_workspace(
     out = Path(path)
     if out.suffix.lower() != ".png":
         raise InvalidInput(f"path must end in .png, got {str(path)!r}")
+    output_file(out, "the workspace plot")  # before drawing: a missing directory is not created
     if isinstance(max_points, bool) or not isinstance(max_points, int) or max_points < 1:
         raise InvalidInput(f"max_points must be a positive integer, got {max_points!r}")
     if pts.shape[0] > max_points:
@@ -77,6 +79,6 @@ def plot_workspace(
     top.set_title("top view")
     count = f"{n_samples:,} joint samples" if n_samples is not None else f"{pts.shape[0]:,} points"
     fig.suptitle(title or f"Tool-point workspace ({count})")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=dpi)
+    with writing(out, "the workspace plot"):
+        fig.savefig(out, dpi=dpi)
     return out

@@ -203,7 +203,7 @@ def test_cross_section_is_the_slab():
 
 
 def test_plot_writes_a_png(tmp_path):
-    out = plot_workspace(sample_workspace(samples=5000, seed=1), tmp_path / "sub" / "ws.png", max_points=2000)
+    out = plot_workspace(sample_workspace(samples=5000, seed=1), tmp_path / "ws.png", max_points=2000)
     data = out.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
 

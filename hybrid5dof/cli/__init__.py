@@ -8,21 +8,70 @@ an exit code). Modules are discovered automatically, so commands stay independen
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
+import os
 import pkgutil
+import re
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Iterator, Sequence
+from typing import Any
 
-from ..errors import Hybrid5dofError
+from ..errors import Hybrid5dofError, OutputError
 
 __all__ = ["build_parser", "main"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with negative numbers in scientific notation as values (``--dt -1e-3``), not as flags.
+
+    argparse only takes ``-1`` and ``-0.5`` for numbers; ``-1e-3`` would read as an unknown flag and
+    fail with "expected one argument". Sub-parsers inherit the class (``add_subparsers``).
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
+
+
+#: A negative decimal number, in plain or scientific notation, or −inf.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-inf(inity)?$", re.IGNORECASE)
+
+
+class _Terminated(BaseException):
+    """Raised in the main thread by SIGTERM/SIGHUP so that ``with`` blocks (a viewer's server) clean up."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _terminate(signum: int, frame: Any) -> None:
+    raise _Terminated(signum)
+
+
+@contextlib.contextmanager
+def _signals_unwind() -> Iterator[None]:
+    """SIGTERM and SIGHUP unwind the stack like Ctrl+C (finally blocks run), then restore the handlers."""
+    wanted = [getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name)]
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {signum: signal.signal(signum, _terminate) for signum in wanted}
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with every discovered command."""
     from .. import __version__
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="hybrid5dof",
         description="Kinematics, dynamics, simulation and control of the 5-DOF hybrid machining robot.",
     )
@@ -37,20 +86,45 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the process exit code (2 for bad input, 1 for other toolkit errors)."""
+    """Run the CLI; returns the process exit code.
+
+    Exit codes: 0 success; 2 bad input (a :class:`ValueError` of the toolkit, an output that cannot be
+    written: :class:`~hybrid5dof.errors.OutputError`, or argparse's usage errors); 1 any other toolkit
+    error, an operating-system error or running out of memory; 130 Ctrl+C; 128 + N signal N (SIGTERM,
+    SIGHUP), after cleaning up (a viewer's server is stopped). Errors print one line, no traceback.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if getattr(args, "func", None) is None:
         parser.print_help()
         return 2
+    prefix = f"hybrid5dof {args.command}: error:"
     try:
-        return int(args.func(args) or 0)
-    except ValueError as exc:  # the toolkit's input errors are ValueErrors too
-        print(f"hybrid5dof {args.command}: error: {exc}", file=sys.stderr)
+        with _signals_unwind():
+            return int(args.func(args) or 0)
+    except (ValueError, OutputError) as exc:  # the toolkit's input errors are ValueErrors too
+        print(f"{prefix} {exc}", file=sys.stderr)
         return 2
     except Hybrid5dofError as exc:
-        print(f"hybrid5dof {args.command}: error: {exc}", file=sys.stderr)
+        print(f"{prefix} {exc}", file=sys.stderr)
         return 1
+    except BrokenPipeError:  # stdout closed early (`| head`): stop quietly, as Unix tools do
+        with contextlib.suppress(OSError, ValueError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except OSError as exc:  # a read or write the command did not name (the writers raise OutputError)
+        print(f"{prefix} {exc}", file=sys.stderr)
+        return 1
+    except MemoryError:
+        print(f"{prefix} out of memory (ask for fewer samples or steps; see HYBRID5DOF_MEMORY_LIMIT)",
+              file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"hybrid5dof {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except _Terminated as exc:
+        print(f"hybrid5dof {args.command}: stopped by signal {signal.Signals(exc.signum).name}", file=sys.stderr)
+        return 128 + exc.signum
 
 
 if __name__ == "__main__":

@@ -9,7 +9,31 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["register", "summary"]
+__all__ = ["outside_limits", "register", "summary"]
+
+#: Joints of q given in m (the others in rad), and the flag that converts each kind at the boundary.
+_PRISMATIC = (0, 2)
+
+
+def outside_limits(q: Any, lower: Any, upper: Any, names: Any, *, mm: bool = False, deg: bool = False) -> list[str]:
+    """One note per joint of ``q`` (SI) outside ``[lower, upper]``, with the likely forgotten unit flag.
+
+    A revolute value beyond a full turn without ``--deg`` was probably given in degrees; a prismatic
+    value beyond 20 m without ``--mm`` in millimetres.
+    """
+    notes = []
+    for i, (name, value, lo, hi) in enumerate(zip(names, q, lower, upper, strict=True)):
+        if lo <= value <= hi:
+            continue
+        prismatic = i in _PRISMATIC
+        unit = "m" if prismatic else "rad"
+        note = f"{name} = {value:.6g} {unit} is outside its limits [{lo:.6g}, {hi:.6g}] {unit}"
+        if prismatic and not mm and abs(value) > 20.0:
+            note += " (given in mm? add --mm)"
+        elif not prismatic and not deg and abs(value) > 2.0 * math.pi:
+            note += " (given in degrees? add --deg)"
+        notes.append(note)
+    return notes
 
 
 def summary(q: Any = None) -> dict[str, Any]:
@@ -20,7 +44,8 @@ def summary(q: Any = None) -> dict[str, Any]:
 
     Returns:
         A JSON-ready dict: name, nq, nv, joint names, limits (``None`` for unlimited), the mass
-        carried by φ1 [kg], q, tool position [m] (3,) and rotation (3×3).
+        carried by φ1 [kg], q, tool position [m] (3,), rotation (3×3) and ``outside_limits``
+        (one note per joint outside its range, see :func:`outside_limits`).
 
     Raises:
         InvalidInput: q of the wrong shape, NaN or inf.
@@ -43,6 +68,7 @@ def summary(q: Any = None) -> dict[str, Any]:
         "q": q.tolist(),
         "tool_position_m": pose.translation.tolist(),
         "tool_rotation": pose.rotation.tolist(),
+        "outside_limits": outside_limits(q, p.q_lower, p.q_upper, robot.joint_names),
     }
 
 
@@ -55,6 +81,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.deg:
         q[[1, 3, 4]] = np.radians(q[[1, 3, 4]])
     info = summary(q)
+    info["outside_limits"] = outside_limits(q, *_limits(info), info["joints"], mm=args.mm, deg=args.deg)
     if args.json:
         print(json.dumps(info, indent=2))
         return 0
@@ -67,7 +94,16 @@ def _run(args: argparse.Namespace) -> int:
     print(f"tool position [m] = {np.array2string(np.array(info['tool_position_m']), precision=6)}")
     print("tool rotation =")
     print(np.array2string(np.array(info["tool_rotation"]), precision=6, suppress_small=True))
+    for note in info["outside_limits"]:
+        print(f"warning: {note}")
     return 0
+
+
+def _limits(info: dict[str, Any]) -> tuple[list[float], list[float]]:
+    """The summary's limits with ``None`` (unlimited) back as ∓inf."""
+    lower = [-math.inf if v is None else v for v in info["q_lower"]]
+    upper = [math.inf if v is None else v for v in info["q_upper"]]
+    return lower, upper
 
 
 def register(subparsers: Any) -> None:

@@ -26,8 +26,22 @@ def workspace_summary(
         out: PNG path for the plot (none when ``None``).
         progress: show a progress bar.
     """
-    from ..workspace import REPORT_GRID, exact_volume, sample_workspace, voxel_count
+    from .._checks import as_finite_float
+    from .._io import output_file
+    from .._memory import check_memory
+    from ..errors import InvalidInput
+    from ..workspace import REPORT_GRID, VOXEL_BYTES_PER_POINT, exact_volume, sample_workspace, voxel_count
 
+    # every flag checked before the sampling, which can take minutes
+    if not as_finite_float(voxel, "--voxel") > 0.0:
+        raise InvalidInput(f"--voxel must be a positive edge length in m, got {voxel!r}")
+    if out is not None:
+        if not str(out).lower().endswith(".png"):
+            raise InvalidInput(f"--out must be a .png file, got {out!r}")
+        output_file(out, "the plot --out")
+    if not seed_grid and samples is not None:
+        check_memory(samples * (24 + VOXEL_BYTES_PER_POINT), f"workspace --samples {samples:,}",
+                     "use fewer --samples")
     if seed_grid:
         cloud = sample_workspace(grid=REPORT_GRID, progress=progress)
     else:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import os
 import queue
 import subprocess
 import sys
@@ -22,12 +23,15 @@ import meshcat
 import numpy as np
 import zmq
 
-from ..errors import ViewerError
+from ..errors import InvalidInput, ViewerError
 from ..robot import Robot
 from .animation import animate, frame_indices
 from .scene import RobotScene
 
-__all__ = ["LiveViewer", "MeshcatServer", "connect", "start_server"]
+__all__ = ["LOCALHOST", "LiveViewer", "MeshcatServer", "check_port", "connect", "start_server"]
+
+#: The interface a server started here listens on unless asked otherwise.
+LOCALHOST = "127.0.0.1"
 
 
 class MeshcatServer:
@@ -67,20 +71,38 @@ def _forward_lines(stream: Any, lines: queue.Queue[str]) -> None:
     lines.put("")
 
 
-def start_server(port: int | None = None, zmq_url: str | None = None, timeout: float = 20.0) -> MeshcatServer:
+def check_port(port: Any, name: str = "port") -> int | None:
+    """``port`` as a TCP port number 1..65535 (``None`` kept: the first free one), else :class:`InvalidInput`."""
+    if port is None:
+        return None
+    if isinstance(port, bool) or not isinstance(port, (int, np.integer)) or not 1 <= port <= 65535:
+        raise InvalidInput(f"{name} must be a TCP port 1..65535 (or None for the first free one), got {port!r}")
+    return int(port)
+
+
+def start_server(port: int | None = None, zmq_url: str | None = None, timeout: float = 20.0, *,
+                 host: str = LOCALHOST) -> MeshcatServer:
     """Start a meshcat server process and wait until it serves.
 
+    The server stops by itself when this process ends, however it ends (it watches its parent),
+    so it is never left orphaned and listening; :meth:`MeshcatServer.close` stops it earlier.
+
     Args:
-        port: web port; the first free one from 7000 when ``None``.
-        zmq_url: ZeroMQ URL to bind; the first free ``tcp://127.0.0.1:6000+`` when ``None``.
+        port: web port 1..65535; the first free one from 7000 when ``None``.
+        zmq_url: ZeroMQ URL to bind; the first free ``tcp://<host>:6000+`` when ``None``.
         timeout: seconds to wait for the server to report its URLs.
+        host: interface the server listens on; the loopback only by default (``"0.0.0.0"``: all).
 
     Raises:
+        InvalidInput: a port outside 1..65535, an empty host.
         ViewerError: the port or URL is taken, the process exits, or it does not start in time.
     """
-    command = [sys.executable, "-u", "-m", "hybrid5dof.viz.server"]
+    port = check_port(port)
+    if not isinstance(host, str) or not host.strip():
+        raise InvalidInput(f"host must be an interface name or address such as '127.0.0.1', got {host!r}")
+    command = [sys.executable, "-u", "-m", "hybrid5dof.viz.server", "--host", host, "--parent-pid", str(os.getpid())]
     if port is not None:
-        command += ["--port", str(int(port))]
+        command += ["--port", str(port)]
     if zmq_url is not None:
         command += ["--zmq-url", zmq_url]
     process = subprocess.Popen(
@@ -145,16 +167,18 @@ class LiveViewer:
     Args:
         robot: any Robot with a visual model; the whole hybrid machine when ``None``.
         zmq_url: join this server instead of starting one.
-        port: web port of the server started here.
+        port: web port of the server started here (1..65535).
         timeout: seconds allowed for starting/joining and for each command.
+        host: interface the server started here listens on (the loopback by default).
 
     Raises:
+        InvalidInput: a port outside 1..65535.
         ViewerError: see :func:`start_server` and :func:`connect`.
     """
 
     def __init__(self, robot: Robot | None = None, *, zmq_url: str | None = None, port: int | None = None,
-                 timeout: float = 5.0) -> None:
-        self.server = start_server(port) if zmq_url is None else None
+                 timeout: float = 5.0, host: str = LOCALHOST) -> None:
+        self.server = start_server(port, host=host) if zmq_url is None else None
         try:
             self.viewer = connect(zmq_url or self.server.zmq_url, timeout)  # type: ignore[union-attr]
             self.scene = self._guard(RobotScene, robot, self.viewer)
