@@ -243,7 +243,7 @@ def test_dynamics_refuse_bad_input(loop):
         loop.inverse_dynamics([0.5, 1.2, 0.6, 0, 0], np.zeros(5), np.zeros(5))
     assert np.all(np.isfinite(loop.inverse_dynamics([0.5, 1.2, 0.6, 0, 0], np.zeros(5), np.zeros(5),
                                                     check_limits=False)))
-    with pytest.raises(SingularConfiguration, match=r"phi2 = 1\.5707963267948966 rad is at or beyond"):
+    with pytest.raises(SingularConfiguration, match=r"phi2 = 1\.5707963267948966 rad \(sample 0\) is at or beyond"):
         loop.inverse_dynamics([0.5, math.pi / 2, 0.6, 0, 0], np.zeros(5), np.zeros(5), check_limits=False)
     bad = q_tree.copy()
     bad[0] = 3.0

@@ -155,7 +155,7 @@ def test_view_refuses_bad_input(view):
         view.inverse_dynamics(np.zeros(5), np.zeros(5), np.zeros(6))
     with pytest.raises(InvalidInput, match=r"tau must be finite"):
         view.forward_dynamics(np.zeros(5), np.zeros(5), [0, 0, np.inf, 0, 0])
-    singular = r"phi2 = 1\.5707963267948966 rad is at or beyond the parallel pair's singularity .*89\.9°"
+    singular = r"phi2 = 1\.5707963267948966 rad \(sample 0\) is at or beyond the parallel pair's singularity .*89\.9°"
     with pytest.raises(SingularConfiguration, match=singular):
         view.gravity([0.5, math.pi / 2, 0.5, 0.0, 0.0])
     with pytest.raises(SingularConfiguration, match=r"phi2 = -1\.6 rad"):

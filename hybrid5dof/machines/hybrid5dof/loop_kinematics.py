@@ -114,9 +114,14 @@ def check_serial_limits(q: Array, params: Params) -> None:
 def check_not_singular(q: Array) -> None:
     """Raise :class:`SingularConfiguration` if some serial ``q`` (N, 5) has ``|φ2| ≥ 89.9°``.
 
+    The closed-loop stack's one singularity rule (:meth:`HybridClosureMap.check_singular`,
+    :class:`~.loop_serial.SerialLoopDynamics` and the closed-loop robot all call it).
+
     There the nut positions ``φ1 ∓ (L3/2) tan φ2`` and the slides ``L3 / (2 cos φ2)`` diverge, so
     no loop-closed tree state exists (checked also when joint limits are not).
     """
+    if q.shape[0] == 1 and abs(float(q[0, 1])) < SINGULAR_PHI2:  # one state (the dynamics hot path)
+        return
     phi2 = q[:, 1]
     bad = np.flatnonzero(~(np.abs(phi2) < SINGULAR_PHI2))
     if bad.size:

@@ -15,10 +15,15 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from ...dynamics import JointFriction, fast_pair, fast_triple, fast_vector, singular_pivot, spread_configurations
-from ...errors import InvalidParameters, SingularConfiguration
+from ...errors import InvalidParameters
 from .loop_dynamics import LoopModel
-from .loop_kinematics import serial_efforts, serial_tree_motion, serial_velocity_map, serial_velocity_map_rate
-from .parallel import SINGULAR_PHI2
+from .loop_kinematics import (
+    check_not_singular,
+    serial_efforts,
+    serial_tree_motion,
+    serial_velocity_map,
+    serial_velocity_map_rate,
+)
 from .params import JOINT_NAMES, Params
 from .serial import load
 
@@ -83,12 +88,7 @@ class SerialLoopDynamics:
     # -- helpers -------------------------------------------------------------------------
     @staticmethod
     def _check_phi2(q: Array) -> None:
-        phi2 = float(q[1])
-        if not abs(phi2) < SINGULAR_PHI2:
-            raise SingularConfiguration(
-                f"phi2 = {phi2!r} rad is at or beyond the parallel pair's singularity |phi2| ≥ "
-                f"{SINGULAR_PHI2:.6g} rad (89.9°): the nut positions φ1 ∓ (L3/2) tan φ2 diverge"
-            )
+        check_not_singular(q[None, :])  # the machine's one singularity rule
 
     def _tree(self, q: Array) -> tuple[Array, Array]:
         """``(q_tree, G)`` of a serial configuration (closed form, SPEC §4)."""
