@@ -53,6 +53,7 @@ _LAZY_MODULES = (
     "parallel",
     "plots",
     "reference",
+    "studies",
     "trajectory",
     "viz",
     "workspace",

@@ -92,9 +92,16 @@ def iter_serial(chunks: list[Chunk], evaluate: Callable[..., Any], context: Any)
 
 
 def _mp_context() -> Any:
-    """forkserver where available (fast, no forked threads), else spawn; never plain fork."""
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    """forkserver where available (no forked threads), else spawn; never plain fork.
+
+    The fork server imports the toolkit once (Pinocchio, numpy: ≈ 1-2 s), so a pool started again
+    after a worker died forks ready workers instead of importing everything again.
+    """
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(["hybrid5dof.studies.engine"])  # no effect once the server runs
+    return context
 
 
 def iter_local(chunks: list[Chunk], evaluate: Callable[..., Any], context: Any, workers: int,

@@ -18,7 +18,7 @@ import itertools
 import math
 import os
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -210,7 +210,7 @@ def evaluate_chunk(points: list[dict[str, Any]], context: dict[str, Any]) -> lis
             design = design_params(context["params"], point)
             gains = {**context["gains"], **{k: float(point[k]) for k in GAIN_NAMES if k in point}}
             plant = design
-            if context["study"] == "monte-carlo":
+            if "seed" in point:  # a perturbed plant (Monte-Carlo, or a sweep with samples)
                 plant, drawn = draw_plant(design, int(point["seed"]), **context["errors"])
                 extra.update(drawn)
             columns, stop = _path_info(design, context["trajectory"], check_dt)
@@ -266,6 +266,20 @@ def _context(study: str, params: Params | None, controllers: Any, trajectory: st
                    "closed_loop": bool(closed_loop), "gains": {k: float(v) for k, v in sorted(gains.items())}}
 
 
+def _plant_errors(context: dict[str, Any], mass_error: float, com_error: float, friction_error: float,
+                  nut_mass_error: float) -> None:
+    errors = {"mass_error": mass_error, "com_error": com_error, "friction_error": friction_error,
+              "nut_mass_error": nut_mass_error}
+    draw_plant(context["params"], 0, **errors)  # bad bounds fail here, once, not in every row
+    context["errors"] = {k: float(v) for k, v in errors.items()}
+
+
+def _samples(samples: Any, name: str = "samples") -> int:
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
+        raise InvalidInput(f"{name} must be an integer ≥ 1, got {samples!r}")
+    return samples
+
+
 def monte_carlo(samples: int, *, mass_error: float = 0.0, com_error: float = 0.0, friction_error: float = 0.0,
                 nut_mass_error: float = 0.0, seed: int = 0, controllers: Sequence[str] | str = ("computed-torque",),
                 trajectory: str = "saddle", duration: float | None = None, dt: float | None = None,
@@ -298,37 +312,42 @@ def monte_carlo(samples: int, *, mass_error: float = 0.0, com_error: float = 0.0
         metrics (``max_tool_error_m``, ``rms_tool_error_m``, ``peak_tau_phi1..5``, ``peak_screw_force_N``…),
         ``feasible``, ``first_violation``, ``workspace_volume_m3``, ``min_manipulability`` and ``error``.
     """
-    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
-        raise InvalidInput(f"samples must be an integer ≥ 1, got {samples!r}")
+    _samples(samples)
     names, context = _context("monte-carlo", params, controllers, trajectory, duration, dt, closed_loop, gains)
-    errors = {"mass_error": mass_error, "com_error": com_error, "friction_error": friction_error,
-              "nut_mass_error": nut_mass_error}
-    draw_plant(context["params"], 0, **errors)  # bad bounds fail here, once, not in every row
-    context["errors"] = {k: float(v) for k, v in errors.items()}
+    _plant_errors(context, mass_error, com_error, friction_error, nut_mass_error)
     points = [{"controller": c, "sample": k, "seed": point_seed(seed, k)} for c in names for k in range(samples)]
     return run_study(points, evaluate_chunk, context, executor=executor, workers=workers, chunk_size=chunk_size,
                      out=out, progress=progress, description="monte-carlo")
 
 
-def sweep(grid: dict[str, Sequence[float]], *, controllers: Sequence[str] | str = ("computed-torque",),
+def sweep(grid: Mapping[str, Sequence[float]], *, controllers: Sequence[str] | str = ("computed-torque",),
           trajectory: str = "saddle", duration: float | None = None, dt: float | None = None,
           closed_loop: bool = False, gains: dict[str, float] | None = None, params: Params | None = None,
-          executor: Any = None, workers: int | None = None, chunk_size: int | None = None,
-          out: str | os.PathLike[str] | None = None, progress: bool = True) -> pd.DataFrame:
-    """Every combination of ``grid`` (design parameters and gains) × ``controllers`` on the nominal plant.
+          samples: int | None = None, mass_error: float = 0.0, com_error: float = 0.0, friction_error: float = 0.0,
+          nut_mass_error: float = 0.0, seed: int = 0, executor: Any = None, workers: int | None = None,
+          chunk_size: int | None = None, out: str | os.PathLike[str] | None = None,
+          progress: bool = True) -> pd.DataFrame:
+    """Every combination of ``grid`` (design parameters and gains) × ``controllers``.
+
+    The controller is built on the swept design. Without ``samples`` the plant is that design itself
+    (an exact model: the study of forces, efforts, feasibility, workspace and conditioning); with
+    ``samples`` each grid point meets that many perturbed plants, drawn as in :func:`monte_carlo`
+    (plant ``k`` is the same perturbation at every grid point: the study of robust gains and designs).
 
     Args:
         grid: name → values, e.g. ``{"L1": [0.40, 0.45, 0.50], "kp": [16, 25]}``; names from
             :data:`~hybrid5dof.machines.hybrid5dof.study_plants.DESIGN_NAMES` (SI) and ``kp``, ``kd``.
-            The controller is built on the swept design (its model is exact: a design study).
         controllers, trajectory, duration, dt, closed_loop, gains, params: as :func:`monte_carlo`.
+        samples, mass_error, com_error, friction_error, nut_mass_error, seed: as :func:`monte_carlo`
+            (``samples=None``: the unperturbed design).
         executor, workers, chunk_size, out, progress: as :func:`hybrid5dof.studies.run_study`.
 
     Returns:
-        One row per grid point and controller: the grid values, ``controller``, then the columns of
-        :func:`monte_carlo` (a design the parameters reject is a row with its error).
+        One row per grid point, controller (and sample): the grid values, ``controller`` (``sample``,
+        ``seed``), then the columns of :func:`monte_carlo` (a design the parameters reject is a row with
+        its error).
     """
-    if not isinstance(grid, dict) or not grid:
+    if not isinstance(grid, Mapping) or not grid:
         raise InvalidInput(f"grid must be a non-empty dict name -> list of values, got {grid!r:.80}")
     valid = (*DESIGN_NAMES, *GAIN_NAMES)
     unknown = [name for name in grid if name not in valid]
@@ -341,9 +360,9 @@ def sweep(grid: dict[str, Sequence[float]], *, controllers: Sequence[str] | str 
             raise InvalidInput(f"sweep parameter {name!r} needs at least one value")
         axes[name] = [as_finite_float(v, f"sweep value of {name}") for v in listed]
     names, context = _context("sweep", params, controllers, trajectory, duration, dt, closed_loop, gains)
-    context["errors"] = {}
-    points = [{**dict(zip(axes, combo, strict=True)), "controller": c}
-              for combo in itertools.product(*axes.values()) for c in names]
+    _plant_errors(context, mass_error, com_error, friction_error, nut_mass_error)
+    draws = [{}] if samples is None else [{"sample": k, "seed": point_seed(seed, k)} for k in range(_samples(samples))]
+    points = [{**dict(zip(axes, combo, strict=True)), "controller": c, **draw}
+              for combo in itertools.product(*axes.values()) for c in names for draw in draws]
     return run_study(points, evaluate_chunk, context, executor=executor, workers=workers, chunk_size=chunk_size,
                      out=out, progress=progress, description="sweep")
-
