@@ -13,7 +13,8 @@ from pathlib import Path
 
 import hybrid5dof
 from hybrid5dof import control, plots, trajectory
-from hybrid5dof.simulation import mass_perturbed, simulate
+from hybrid5dof.machines.hybrid5dof import mass_perturbed
+from hybrid5dof.simulation import simulate
 
 
 def main(out_dir: str = "out/example") -> None:

@@ -1,13 +1,17 @@
-"""The record of a simulation run: :class:`History`, with CSV/NPZ export and metrics.
+"""The record of a simulation run: :class:`History`, with named channels, CSV/NPZ export and metrics.
 
 All arrays are SI: joint positions in m (prismatic) or rad (revolute), efforts in N or N·m,
 time in s. ``N`` is the number of recorded instants (steps + 1), ``nv`` the number of joints.
+Beside the joint arrays a History holds ``channels``: named extra signals with units
+(:class:`hybrid5dof.machine.Channel`) that the robot's machine adds — for the hybrid machine
+``"X"`` (nut positions X1, X2 [m]) and ``"F"`` (screw forces F1, F2 [N]).
 """
 
 from __future__ import annotations
 
 import csv
 import json
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -15,16 +19,20 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._io import writing
 from .errors import InvalidInput
+from .machine import Channel
 from .robot import prismatic_joints
+from .tool_poses import tool_poses
 
 __all__ = ["History", "effort_unit", "joint_units"]
 
 Array = NDArray[np.float64]
 
-#: Array fields of a :class:`History`, in CSV column order (``None`` allowed for the optional ones).
-_ARRAYS = ("t", "q", "qd", "qdd", "tau", "q_ref", "qd_ref", "qdd_ref", "tool_pose", "tool_ref", "X", "F")
-_OPTIONAL = ("tool_ref", "X", "F")
+#: Array fields of a :class:`History` (``None`` allowed for the optional ones).
+_ARRAYS = ("t", "q", "qd", "qdd", "tau", "q_ref", "qd_ref", "qdd_ref", "tool_pose", "tool_ref")
+_OPTIONAL = ("tool_pose", "tool_ref")
+_CHANNEL_PREFIX = "channel:"
 
 
 def joint_units(model: Any) -> list[str]:
@@ -46,14 +54,15 @@ class History:
         q, qd, qdd: joint positions, velocities, accelerations (SI per joint), (N, nv).
         tau: joint efforts commanded by the controller [N or N·m], (N, nv).
         q_ref, qd_ref, qdd_ref: the reference trajectory at ``t``, (N, nv).
-        tool_pose: tool poses in the base frame, (N, 4, 4).
+        tool_pose: tool poses in the base frame, (N, 4, 4); when not given it is computed on first
+            access from ``q`` through ``robot`` (its machine's closed form, else Pinocchio).
         tool_ref: reference tool positions [m], (N, 3), or ``None`` (joint trajectories
             of robots without a tool reference).
-        X: screw (nut) positions X1, X2 [m], (N, 2), hybrid robot only (else ``None``).
-        F: screw forces F1, F2 [N], (N, 2), hybrid robot only (else ``None``).
+        channels: named extra signals with units, e.g. the hybrid's ``"X"`` and ``"F"``.
         joint_names: joint names, length nv.
         units: position unit of each joint (``"m"`` or ``"rad"``), length nv.
         metadata: trajectory, controller, integrator, dt, plant... (JSON-serialisable).
+        robot: the robot of the run (not saved): source of the lazy tool poses and of the viewer's model.
     """
 
     t: Array
@@ -64,37 +73,42 @@ class History:
     q_ref: Array
     qd_ref: Array
     qdd_ref: Array
-    tool_pose: Array
+    tool_pose: Array | None = field(default=None, repr=False, compare=False)
     tool_ref: Array | None = None
-    X: Array | None = None
-    F: Array | None = None
+    channels: dict[str, Channel] = field(default_factory=dict)
     joint_names: list[str] = field(default_factory=list)
     units: list[str] = field(default_factory=list)
     metadata: dict[str, Any] = field(default_factory=dict)
+    robot: Any = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in _ARRAYS:
-            value = getattr(self, name)
+            value = self.__dict__.get("_tool_pose") if name == "tool_pose" else getattr(self, name)
             if value is not None and not isinstance(value, np.ndarray):
                 raise InvalidInput(f"History.{name} must be a numpy array, got {type(value).__name__}")
         if self.t.ndim != 1:
             raise InvalidInput(f"History.t must have shape (N,), got {self.t.shape}")
         n = self.t.shape[0]
         nv = self.q.shape[1] if self.q.ndim == 2 else -1
-        for name in _ARRAYS:
-            value = getattr(self, name)
-            if value is None and name in _OPTIONAL:
-                continue
-            if value is None or value.shape[0] != n:
-                got = None if value is None else value.shape
-                raise InvalidInput(f"History.{name} must have {n} rows (one per time sample), got shape {got}")
         for name in ("q", "qd", "qdd", "tau", "q_ref", "qd_ref", "qdd_ref"):
-            if getattr(self, name).shape != (n, nv):
-                raise InvalidInput(f"History.{name} must have shape ({n}, {nv}), got {getattr(self, name).shape}")
-        for name, shape in (("tool_pose", (n, 4, 4)), ("tool_ref", (n, 3)), ("X", (n, 2)), ("F", (n, 2))):
             value = getattr(self, name)
+            if value.shape[0] != n:
+                raise InvalidInput(f"History.{name} must have {n} rows (one per time sample), got shape {value.shape}")
+            if value.shape != (n, nv):
+                raise InvalidInput(f"History.{name} must have shape ({n}, {nv}), got {value.shape}")
+        poses = self.__dict__.get("_tool_pose")
+        for name, value, shape in (("tool_pose", poses, (n, 4, 4)), ("tool_ref", self.tool_ref, (n, 3))):
             if value is not None and value.shape != shape:
                 raise InvalidInput(f"History.{name} must have shape {shape}, got {value.shape}")
+        if poses is None and self.robot is None:
+            raise InvalidInput("History.tool_pose is needed when no robot is given to compute it from q")
+        if not isinstance(self.channels, dict) or not all(isinstance(c, Channel) for c in self.channels.values()):
+            raise InvalidInput(
+                f"History.channels must map names to hybrid5dof.machine.Channel, got {self.channels!r:.80}"
+            )
+        for name, channel in self.channels.items():
+            if channel.values.shape[0] != n:
+                raise InvalidInput(f"History channel {name!r} must have {n} rows, got shape {channel.values.shape}")
         if not self.joint_names:
             self.joint_names = [f"q{i + 1}" for i in range(nv)]
         if not self.units:
@@ -105,6 +119,25 @@ class History:
             raise InvalidInput(f"History.units must be {nv} of 'm' or 'rad', got {list(self.units)}")
 
     # -- derived ------------------------------------------------------------------------
+    def channel(self, name: str) -> Array | None:
+        """Values (N, k) of the channel ``name``, or ``None`` when this run has no such channel."""
+        found = self.channels.get(name)
+        return None if found is None else found.values
+
+    @property
+    def X(self) -> Array | None:
+        """Shorthand for :meth:`channel` ``("X")`` (the hybrid machine's nut positions X1, X2 [m], (N, 2))."""
+        return self.channel("X")
+
+    @property
+    def F(self) -> Array | None:
+        """Shorthand for :meth:`channel` ``("F")`` (the hybrid machine's screw forces F1, F2 [N], (N, 2))."""
+        return self.channel("F")
+
+    def effort_channels(self) -> dict[str, Channel]:
+        """The channels of kind ``"effort"`` (shown beside the joint efforts in plots and the HTML panel)."""
+        return {name: c for name, c in self.channels.items() if c.kind == "effort"}
+
     @property
     def error(self) -> Array:
         """Joint tracking error ``q_ref − q``, (N, nv)."""
@@ -113,7 +146,7 @@ class History:
     @property
     def tool_position(self) -> Array:
         """Tool positions in the base frame [m], (N, 3)."""
-        return self.tool_pose[:, :3, 3]
+        return self._poses()[:, :3, 3]
 
     @property
     def tool_error(self) -> Array | None:
@@ -124,6 +157,18 @@ class History:
     def n_steps(self) -> int:
         """Number of integration steps (samples − 1)."""
         return int(self.t.shape[0] - 1)
+
+    def _poses(self) -> Array:
+        """The tool poses (N, 4, 4), computed from ``q`` through ``robot`` on first use."""
+        poses = self.__dict__.get("_tool_pose")
+        if poses is None:
+            poses = tool_poses(self.robot, self.q)
+            if poses.shape != (self.t.shape[0], 4, 4):
+                raise InvalidInput(
+                    f"the robot's tool poses must have shape ({self.t.shape[0]}, 4, 4), got {poses.shape}"
+                )
+            self.__dict__["_tool_pose"] = poses
+        return poses
 
     # -- metrics ------------------------------------------------------------------------
     def summary(self, after: float = 0.0) -> dict[str, Any]:
@@ -137,8 +182,9 @@ class History:
             Keys ``duration_s``, ``steps``, ``joints``, ``units``, ``rms_error`` and ``max_error``
             (per joint), ``rms_error_overall`` (RMS over joints and time) and ``max_error_overall``,
             ``final_error``, ``rms_tool_error_m`` / ``max_tool_error_m`` (Euclidean, ``None`` without
-            a tool reference), ``peak_tau`` (per joint), ``peak_screw_force_N`` (F1, F2 or ``None``),
-            ``error_after_s`` and the run metadata.
+            a tool reference), ``peak_tau`` (per joint), ``channels`` (per channel: labels, unit, kind,
+            peak magnitudes), each channel's ``summary_key`` with its peaks (the hybrid machine's
+            ``peak_screw_force_N``: F1, F2), ``error_after_s`` and the run metadata.
         """
         mask = self.t >= after - 1e-12
         if not np.any(mask):
@@ -146,7 +192,7 @@ class History:
         error = self.error[mask]
         tool_error = self.tool_error
         tool_norm = None if tool_error is None else np.linalg.norm(tool_error[mask], axis=1)
-        return {
+        summary: dict[str, Any] = {
             "duration_s": float(self.t[-1] - self.t[0]),
             "steps": self.n_steps,
             "joints": list(self.joint_names),
@@ -160,9 +206,14 @@ class History:
             "rms_tool_error_m": None if tool_norm is None else float(np.sqrt(np.mean(tool_norm**2))),
             "max_tool_error_m": None if tool_norm is None else float(np.max(tool_norm)),
             "peak_tau": np.max(np.abs(self.tau), axis=0).tolist(),
-            "peak_screw_force_N": None if self.F is None else np.max(np.abs(self.F), axis=0).tolist(),
-            "metadata": dict(self.metadata),
+            "channels": {name: {"labels": list(c.labels), "unit": c.unit, "kind": c.kind, "peak": c.peaks()}
+                         for name, c in self.channels.items()},
         }
+        for channel in self.channels.values():
+            if channel.summary_key is not None:
+                summary[channel.summary_key] = channel.peaks()
+        summary["metadata"] = dict(self.metadata)
+        return summary
 
     def summary_text(self, after: float = 0.0) -> str:
         """:meth:`summary` as a short human-readable report (errors in mm / mrad)."""
@@ -192,9 +243,10 @@ class History:
                 f"tool position error RMS / max: {s['rms_tool_error_m'] * 1e3:.4g} / "
                 f"{s['max_tool_error_m'] * 1e3:.4g} mm"
             )
-        if s["peak_screw_force_N"] is not None:
-            f1, f2 = s["peak_screw_force_N"]
-            lines.append(f"peak screw forces F1 / F2: {f1:.4g} / {f2:.4g} N")
+        for channel in self.effort_channels().values():
+            peaks = " / ".join(f"{p:.4g}" for p in channel.peaks())
+            labels = " / ".join(channel.labels)
+            lines.append(f"peak {channel.description or 'efforts'} {labels}: {peaks} {channel.unit}")
         return "\n".join(lines)
 
     # -- export -------------------------------------------------------------------------
@@ -216,9 +268,9 @@ class History:
         if self.tool_ref is not None:
             names += [f"tool_ref_{c} [m]" for c in "xyz"]
             cols.append(self.tool_ref)
-        if self.X is not None and self.F is not None:
-            names += ["X1 [m]", "X2 [m]", "F1 [N]", "F2 [N]"]
-            cols += [self.X, self.F]
+        for channel in self.channels.values():
+            names += [f"{label} [{channel.unit}]" for label in channel.labels]
+            cols.append(channel.values)
         return names, cols
 
     def to_csv(self, path: str | Path) -> Path:
@@ -226,7 +278,7 @@ class History:
         path = Path(path)
         names, cols = self._columns()
         table = np.hstack(cols)
-        with path.open("w", newline="") as handle:
+        with writing(path, "the History CSV"), path.open("w", newline="") as handle:
             writer = csv.writer(handle)
             writer.writerow(names)
             for row in table:
@@ -234,11 +286,17 @@ class History:
         return path
 
     def to_npz(self, path: str | Path) -> Path:
-        """Write every array and the metadata (as JSON) to a compressed ``.npz``; returns the path."""
+        """Write every array, the channels and the metadata (as JSON) to a compressed ``.npz``; returns the path."""
         path = Path(path)
         arrays = {name: getattr(self, name) for name in _ARRAYS if getattr(self, name) is not None}
-        info = {"joint_names": self.joint_names, "units": self.units, "metadata": self.metadata}
-        np.savez_compressed(path, **arrays, info=np.array(json.dumps(info, default=_json_default)))
+        arrays.update({_CHANNEL_PREFIX + name: c.values for name, c in self.channels.items()})
+        channels = {name: {"labels": list(c.labels), "unit": c.unit, "kind": c.kind, "description": c.description,
+                           "summary_key": c.summary_key} for name, c in self.channels.items()}
+        info = {"joint_names": self.joint_names, "units": self.units, "metadata": self.metadata, "channels": channels}
+        if path.suffix != ".npz":  # numpy would append it, and the returned path would not exist
+            path = path.with_name(path.name + ".npz")
+        with writing(path, "the History NPZ"):
+            np.savez_compressed(path, **arrays, info=np.array(json.dumps(info, default=_json_default)))
         return path
 
     @classmethod
@@ -251,13 +309,40 @@ class History:
         path = Path(path)
         if not path.is_file():
             raise InvalidInput(f"no such History file: {str(path)!r}")
-        with np.load(path, allow_pickle=False) as archive:
+        try:
+            loaded = np.load(path, allow_pickle=False)
+        except (ValueError, OSError, EOFError, zipfile.BadZipFile) as exc:  # text, pickle, truncated zip...
+            raise InvalidInput(f"{str(path)!r} is not a History archive (an .npz written by History.to_npz): "
+                               f"numpy cannot read it ({type(exc).__name__})") from exc
+        if not isinstance(loaded, np.lib.npyio.NpzFile):  # a bare .npy array
+            raise InvalidInput(f"{str(path)!r} is not a History archive (an .npz written by History.to_npz): "
+                               f"it holds one {type(loaded).__name__}")
+        with loaded as archive:
             missing = [n for n in (*_ARRAYS, "info") if n not in archive.files and n not in _OPTIONAL]
             if missing:
                 raise InvalidInput(f"{str(path)!r} is not a History archive (missing {missing})")
             arrays = {n: np.array(archive[n]) for n in _ARRAYS if n in archive.files}
             info = json.loads(str(archive["info"]))
-        return cls(**arrays, joint_names=info["joint_names"], units=info["units"], metadata=info["metadata"])
+            channels = {name: Channel(np.array(archive[_CHANNEL_PREFIX + name]), tuple(spec["labels"]), spec["unit"],
+                                      spec["kind"], spec.get("description", ""), spec.get("summary_key"))
+                        for name, spec in info.get("channels", {}).items()}
+        return cls(**arrays, channels=channels, joint_names=info["joint_names"], units=info["units"],
+                   metadata=info["metadata"])
+
+
+def _get_tool_pose(self: History) -> Array:
+    return self._poses()
+
+
+def _set_tool_pose(self: History, value: Array | None) -> None:
+    if isinstance(value, property):  # the dataclass default seen through the class attribute
+        value = None
+    self.__dict__["_tool_pose"] = value
+
+
+# tool_pose is a dataclass field (given or not at construction) read through a property, so that the
+# 4×4 poses (27 % of a History's bytes) are only computed when something asks for them
+History.tool_pose = property(_get_tool_pose, _set_tool_pose)  # type: ignore[assignment]
 
 
 def _json_default(value: Any) -> Any:

@@ -1,7 +1,14 @@
-"""Plants the simulator integrates: the serial chain's or the whole machine's forward dynamics.
+"""Plants the simulator integrates: a robot's forward dynamics, or a closed-loop machine's.
 
-The mechanical state is ``[q, v]`` for the serial chain and ``[q_tree, v_tree]`` for the
-closed-loop machine; both plants add the disturbance and friction of the simulated robot.
+* :class:`SerialPlant`: a :class:`hybrid5dof.Robot` — Pinocchio's ABA on its model, with its joint
+  friction; state ``[q, v]``.
+* :class:`DynamicsPlant`: any other dynamics object with ``forward_dynamics(q, v, tau)`` (e.g. a
+  closed-loop machine in its robot's coordinates, ``load_closed_loop().serial_model()``): its own
+  forward dynamics (its friction included), never the ABA of whatever ``.model`` it carries.
+* :class:`ClosedLoopPlant`: a machine with its loops closed (a
+  :class:`hybrid5dof.machine.ClosedLoopModel`, from the robot's machine hooks); state ``[q_tree, v_tree]``.
+
+Every plant adds the disturbance; the robot's friction is applied once, where its dynamics put it.
 """
 
 from __future__ import annotations
@@ -14,17 +21,17 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from .errors import InvalidInput
-from .machines.hybrid5dof.closed_loop import load_closed_loop
-from .machines.hybrid5dof.parallel import screw_forces
+from .machine import ClosedLoopModel
+from .robot import Robot
 
-__all__ = ["ClosedLoopPlant", "Disturbance", "SerialPlant"]
+__all__ = ["ClosedLoopPlant", "Disturbance", "DynamicsPlant", "SerialPlant", "plant_dynamics"]
 
 Array = NDArray[np.float64]
 Disturbance = Callable[[float, Array, Array], Any]
 
 
 class SerialPlant:
-    """Forward dynamics (ABA) of a serial Pinocchio model, with joint friction and a disturbance.
+    """Forward dynamics (ABA) of a :class:`hybrid5dof.Robot`'s model, with joint friction and a disturbance.
 
     ``q̈ = ABA(q, v, τ + τ_ext(t, q, v) − τ_f(v))`` with the plant's joint friction ``τ_f``
     (``robot.friction``, viscous + smooth Coulomb; none for robots without it).
@@ -35,11 +42,11 @@ class SerialPlant:
         self.data = robot.model.createData()  # own data: the controller may use robot.data
         self.n = int(robot.nv)
         self.size = 2 * self.n
-        self.joint_names = list(robot.joint_names)  # serial joints, those of the recorded q̈ and τ
+        self.joint_names = list(robot.joint_names)  # robot joints, those of the recorded q̈ and τ
         self.names = [f"{name} position" for name in robot.joint_names] + [
             f"{name} velocity" for name in robot.joint_names
         ]
-        friction = getattr(robot, "friction", None)  # hybrid5dof.dynamics.JointFriction
+        friction = getattr(robot, "friction", None)  # hybrid5dof.friction.JointFriction
         self.friction = None if friction is None or friction.is_zero else friction
         self.disturbance = disturbance
         self.effort = np.zeros(self.n)
@@ -50,11 +57,11 @@ class SerialPlant:
         return np.concatenate([q0, v0])
 
     def measure(self, y: Array) -> tuple[Array, Array]:
-        """Serial ``(q, v)`` from the mechanical state (views, no copy)."""
+        """Robot ``(q, v)`` from the mechanical state (views, no copy)."""
         return y[: self.n], y[self.n :]
 
     def applied_effort(self, t: float, q: Array, v: Array, tau: Array) -> Array:
-        """Total serial joint effort: command + disturbance − friction, shape (nv,) (a buffer)."""
+        """Total joint effort: command + disturbance − friction, shape (nv,) (a buffer)."""
         effort = self.effort
         effort[:] = tau
         if self.disturbance is not None:
@@ -70,7 +77,7 @@ class SerialPlant:
         return effort
 
     def rate(self, t: float, y: Array, tau: Array, out: Array) -> Array:
-        """Write d(y_mech)/dt into ``out``; returns the serial acceleration (a view of ``out``)."""
+        """Write d(y_mech)/dt into ``out``; returns the joint acceleration (a view of ``out``)."""
         n = self.n
         q, v = y[:n], y[n:]
         out[:n] = v
@@ -79,44 +86,63 @@ class SerialPlant:
         return out[n:]
 
 
-class ClosedLoopPlant(SerialPlant):
-    """Constrained dynamics of the whole machine (both parallel loops closed).
+class DynamicsPlant(SerialPlant):
+    """A plant given as a dynamics object: ``q̈ = plant.forward_dynamics(q, v, τ + τ_ext)``.
 
-    The serial joint efforts τ are mapped to the actuators by virtual work:
-    ``[F1, F2] = (∂X/∂φ)⁻ᵀ [τ1, τ2]``, then ``[F1, F2, τ3, τ4, τ5]`` drive the tree.
+    Its ``forward_dynamics`` is the truth (its friction included, so none is subtracted here).
     """
 
-    def __init__(self, robot: Any, disturbance: Disturbance | None) -> None:
+    def __init__(self, dynamics: Any, disturbance: Disturbance | None) -> None:
+        super().__init__(dynamics, disturbance)
+        self.friction = None  # inside dynamics.forward_dynamics
+        self.forward_dynamics = dynamics.forward_dynamics
+
+    def rate(self, t: float, y: Array, tau: Array, out: Array) -> Array:
+        """Write d(y_mech)/dt into ``out``; returns the joint acceleration (a view of ``out``)."""
+        n = self.n
+        q, v = y[:n], y[n:]
+        out[:n] = v
+        out[n:] = self.forward_dynamics(q, v, self.applied_effort(t, q, v, tau))
+        return out[n:]
+
+
+class ClosedLoopPlant(SerialPlant):
+    """A closed-loop machine: the constrained dynamics of its tree (``closed`` integrates it).
+
+    The controller's joint efforts, plus the disturbance, minus the robot's joint friction, go to
+    ``closed.accelerations``, which maps them to the machine's actuators (virtual work for the
+    hybrid machine: ``[F1, F2] = (∂X/∂φ)⁻ᵀ [τ1, τ2]``).
+    """
+
+    def __init__(self, robot: Any, closed: ClosedLoopModel, disturbance: Disturbance | None) -> None:
         super().__init__(robot, disturbance)
-        if robot.params is None:
-            raise InvalidInput("closed_loop=True needs the hybrid robot (a plant with .params)")
-        self.loop = load_closed_loop(robot.params)
-        self.params = robot.params
-        self.nt = int(self.loop.model.nv)
+        self.closed = closed
+        self.nt = len(closed.tree_names)
         self.size = 2 * self.nt
-        names = [str(n) for n in list(self.loop.model.names)[1:]]
-        self.names = [f"{n} position" for n in names] + [f"{n} velocity" for n in names]
-        self.efforts = np.zeros(5)
+        self.names = [f"{n} position" for n in closed.tree_names] + [f"{n} velocity" for n in closed.tree_names]
 
     def initial_state(self, q0: Array, v0: Array) -> Array:
         """Tree state ``[q_tree, v_tree]`` consistent with the loop closures."""
-        q_tree, v_tree, _ = self.loop.tree_state(q0, v0, np.zeros(self.n), check_limits=False)
+        q_tree, v_tree = self.closed.tree_state(q0, v0)
         return np.concatenate([q_tree, v_tree])
 
     def measure(self, y: Array) -> tuple[Array, Array]:
-        """Serial ``(q, v)`` from the tree state."""
-        return self.loop.to_serial(y[: self.nt], y[self.nt :])
+        """Robot ``(q, v)`` from the tree state."""
+        return self.closed.robot_state(y[: self.nt], y[self.nt : self.size])
 
     def rate(self, t: float, y: Array, tau: Array, out: Array) -> Array:
-        """Write d(y_tree)/dt into ``out``; returns the serial acceleration."""
+        """Write d(y_tree)/dt into ``out``; returns the robot's joint acceleration."""
         nt = self.nt
-        q_tree, v_tree = y[:nt], y[nt:]
+        q_tree, v_tree = y[:nt], y[nt : self.size]
         q, v = self.measure(y)
-        effort = self.applied_effort(t, q, v, tau)
-        self.efforts[0], self.efforts[1] = screw_forces(float(q[1]), float(effort[0]), float(effort[1]), self.params.L3)
-        self.efforts[2:] = effort[2:]
+        a_tree, a = self.closed.accelerations(q_tree, v_tree, q, self.applied_effort(t, q, v, tau))
         out[:nt] = v_tree
-        a_tree = self.loop.forward_dynamics(q_tree, v_tree, self.efforts, check_limits=False)
-        out[nt:] = a_tree
-        # the serial coordinates φ1..φ5 are the tree's last five (loop.to_serial), so q̈ = a_tree[6:]
-        return a_tree[6:]
+        out[nt : self.size] = a_tree
+        return a
+
+
+def plant_dynamics(plant: Any) -> str:
+    """How :func:`hybrid5dof.simulate` integrates ``plant`` (recorded in the History's metadata)."""
+    if isinstance(plant, Robot):
+        return "Pinocchio ABA of the plant's model"
+    return f"{type(plant).__name__}.forward_dynamics"

@@ -12,6 +12,8 @@ from typing import Any
 
 import numpy as np
 
+from ._io import output_dir, writing
+
 __all__ = [
     "plot_efforts",
     "plot_joint_tracking",
@@ -60,9 +62,11 @@ def _groups(units: list[str]) -> list[tuple[str, list[int]]]:
 
 def _save(fig: Any, path: str | Path) -> Path:
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    _pyplot().close(fig)
+    try:
+        with writing(path, "the figure"):
+            fig.savefig(path, dpi=110)
+    finally:
+        _pyplot().close(fig)
     return path
 
 
@@ -71,9 +75,9 @@ def _title(history: Any) -> str:
     return f"{meta.get('trajectory', '')} — {meta.get('controller', '')}"
 
 
-def _joint_panels(history: Any, values: Any, panels: dict[str, tuple[float, str]], extra_row: bool,
+def _joint_panels(history: Any, values: Any, panels: dict[str, tuple[float, str]], extra_row: int,
                   title: str) -> tuple[Any, Any]:
-    """One panel per position unit (prismatic first) of ``values`` (N, nv), plus an empty last row if asked.
+    """One panel per position unit (prismatic first) of ``values`` (N, nv), plus ``extra_row`` empty last rows.
 
     ``panels[unit]`` is the display scale and the y-label of the joints with that unit (``"m"``, ``"rad"``).
     """
@@ -148,15 +152,18 @@ def plot_tracking_errors(history: Any, path: str | Path) -> Path:
 
 
 def plot_efforts(history: Any, path: str | Path) -> Path:
-    """Joint forces [N] and torques [N·m] in separate panels and, for the hybrid robot, the screw forces."""
+    """Joint forces [N] and torques [N·m] in separate panels, then one panel per effort channel.
+
+    The effort channels are those the robot's machine records (``history.effort_channels()``; the
+    hybrid robot's screw forces F1, F2 [N]).
+    """
     panels = {"m": (1.0, "joint force [N]"), "rad": (1.0, "joint torque [N·m]")}
-    fig, axes = _joint_panels(history, history.tau, panels, history.F is not None,
-                              f"{_title(history)}: commanded efforts")
-    if history.F is not None:
-        ax = axes[-1, 0]
-        ax.plot(history.t, history.F[:, 0], lw=1.0, label="F1 (screw S1)")
-        ax.plot(history.t, history.F[:, 1], lw=1.0, label="F2 (screw S2)")
-        ax.set_ylabel("screw force [N]")
+    channels = list(history.effort_channels().values()) if hasattr(history, "effort_channels") else []
+    fig, axes = _joint_panels(history, history.tau, panels, len(channels), f"{_title(history)}: commanded efforts")
+    for ax, channel in zip(axes[len(axes) - len(channels):, 0], channels, strict=True):
+        for k, label in enumerate(channel.labels):
+            ax.plot(history.t, channel.values[:, k], lw=1.0, label=label)
+        ax.set_ylabel(f"{channel.description or 'effort'} [{channel.unit}]")
         ax.legend(loc="best", fontsize=8)
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("t [s]")
@@ -228,8 +235,7 @@ def save_all(history: Any, out_dir: str | Path, *, limits: Any = None) -> list[P
     Files: ``joints.png``, ``errors.png``, ``efforts.png``, ``tool_path.png``. ``limits``
     (``(q_lower, q_upper)``, SI) is drawn on the joint plot (see :func:`plot_joint_tracking`).
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_dir(out_dir, "the figure directory")
     return [
         plot_joint_tracking(history, out / "joints.png", limits=limits),
         plot_tracking_errors(history, out / "errors.png"),

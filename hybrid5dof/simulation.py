@@ -18,13 +18,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._checks import as_finite_float
-from .control.base import controller_law
-from .errors import InfeasibleTrajectory, InvalidInput
-from .history import History, joint_units
-from .integrators import INTEGRATORS, ClosedLoopPlant, Recorder, SerialPlant, integrate
-from .machines.hybrid5dof.params import Params
+from ._memory import check_memory
+from .control.base import Controller
+from .errors import InvalidInput
+from .history import History
+from .integrators import INTEGRATORS, Recorder, integrate
+from .run_history import build_history, build_plant, check_window
+from .simulation_backend import choose_backend
+from .stage_law import stage_law
+from .trajectory import JointSample
 
-__all__ = ["INTEGRATORS", "STABILITY_BOUNDS", "mass_perturbed", "max_stable_step", "simulate"]
+__all__ = ["INTEGRATORS", "STABILITY_BOUNDS", "max_stable_step", "simulate"]
 
 Array = NDArray[np.float64]
 
@@ -87,64 +91,8 @@ def _check_step(controller: Any, integrator: str, dt: float, period: float | Non
     )
 
 
-def mass_perturbed(params: Params, error: float) -> Params:
-    """Parameters with every link mass and inertia (and the nut blocks) scaled by ``1 + error``.
-
-    The bodies become uniformly denser, so each stays physically consistent. Used to build a
-    wrong *plant* for robustness studies (the controller keeps the nominal model).
-
-    Args:
-        params: nominal parameter set.
-        error: relative mass error, > −1 (0.2 = 20 % heavier).
-
-    Raises:
-        InvalidInput: ``params`` is not a :class:`Params`; ``error`` is not finite or ≤ −1.
-    """
-    if not isinstance(params, Params):
-        raise InvalidInput(f"params must be a hybrid5dof.Params (e.g. robot.params), got {type(params).__name__} "
-                           f"{params!r:.60}")
-    error = as_finite_float(error, "mass error")
-    if error <= -1.0:
-        raise InvalidInput(f"mass error must be > -1 (a relative change), got {error!r}")
-    factor = 1.0 + error
-    inertias = tuple(tuple(tuple(factor * x for x in row) for row in inertia) for inertia in params.link_inertias)
-    return params.replace(
-        link_masses=tuple(factor * m for m in params.link_masses),
-        link_inertias=inertias,
-        nut_block_mass=factor * params.nut_block_mass,
-    )
-
-
-def _check_feasible(robot: Any, trajectory: Any, dt: float, q_ref: Array, t: Array) -> None:
-    """Raise :class:`InfeasibleTrajectory` if the reference leaves the robot's joint limits.
-
-    The hybrid robot goes through :func:`hybrid5dof.feasibility.check`, which already holds the
-    whole trajectory (every ``dt`` over ``[0, duration]``) against the joint limits; for any other
-    robot that sampling is done here. Then the simulated window is held against
-    ``robot.q_lower`` / ``q_upper``.
-    """
-    if getattr(robot, "params", None) is not None:
-        from .feasibility import check
-
-        check(robot, trajectory, dt=dt).raise_if_infeasible()
-    elif hasattr(trajectory, "times"):
-        whole = np.asarray(trajectory.times(dt), dtype=float)
-        t = np.concatenate([whole, t])
-        q_ref = np.vstack([np.asarray(trajectory.joint(whole).q, dtype=float), q_ref])
-    lower, upper = robot.q_lower, robot.q_upper
-    for j, name in enumerate(robot.joint_names):
-        over = np.maximum(q_ref[:, j] - upper[j], lower[j] - q_ref[:, j])
-        worst = int(np.argmax(over))
-        if over[worst] > 1e-12:
-            raise InfeasibleTrajectory(
-                f"trajectory {trajectory.name!r} leaves the range of joint {j + 1} ({name}): "
-                f"q = {q_ref[worst, j]:.6g} at t = {t[worst]:.4g} s, limit [{lower[j]:.6g}, {upper[j]:.6g}]; "
-                "pass allow_limit_violations=True (CLI: --allow-limit-violations) to run it anyway"
-            )
-
-
-def _reference_arrays(trajectory: Any, times: Array, nv: int) -> tuple[type, Array, Array, Array]:
-    """The reference at ``times``: its sample type and contiguous float64 q, qd, qdd (N, nv), all checked."""
+def _reference_arrays(trajectory: Any, times: Array, nv: int) -> tuple[Array, Array, Array]:
+    """The reference at ``times``: contiguous float64 q, qd, qdd (N, nv), all checked."""
     batch = trajectory.joint(times)
     fields = []
     for field in ("q", "qd", "qdd"):
@@ -153,34 +101,7 @@ def _reference_arrays(trajectory: Any, times: Array, nv: int) -> tuple[type, Arr
             raise InvalidInput(f"trajectory.joint(t).{field} must be finite with shape ({times.size}, {nv}), "
                                f"got shape {value.shape}")
         fields.append(value)
-    return type(batch), fields[0], fields[1], fields[2]
-
-
-def _tool_poses(robot: Any, q: Array) -> Array:
-    """Tool poses (N, 4, 4): the closed form for the hybrid robot, Pinocchio otherwise."""
-    if robot.params is not None and robot.nq == 5:
-        from .machines.hybrid5dof.kinematics import forward
-
-        return np.asarray(forward(q, robot.params))
-    import pinocchio as pin
-
-    data = robot.model.createData()
-    poses = np.empty((q.shape[0], 4, 4))
-    for i, qi in enumerate(q):
-        pin.framesForwardKinematics(robot.model, data, qi)
-        poses[i] = data.oMf[robot.tool_frame_id].homogeneous
-    return poses
-
-
-def _screw_records(robot: Any, q: Array, tau: Array) -> tuple[Array | None, Array | None]:
-    """Nut positions X1, X2 [m] and the screw forces F1, F2 [N] of τ1, τ2 (virtual work)."""
-    if robot.params is None:
-        return None, None
-    from .machines.hybrid5dof.parallel import actuator_forces, to_actuators
-
-    x1, x2 = to_actuators(q[:, 0], q[:, 1], robot.params, check=False)
-    forces = actuator_forces(q[:, 1], tau[:, :2], robot.params)
-    return np.column_stack([x1, x2]), np.asarray(forces)
+    return fields[0], fields[1], fields[2]
 
 
 def _require(value: Any, what: str, attributes: tuple[str, ...]) -> None:
@@ -189,6 +110,14 @@ def _require(value: Any, what: str, attributes: tuple[str, ...]) -> None:
     if missing:
         raise InvalidInput(f"{what} must have {', '.join(attributes)}; {type(value).__name__} {value!r:.60} "
                            f"has no {', '.join(missing)}")
+
+
+def _run_bytes(n_steps: int, nv: int, rk4: bool) -> float:
+    """Memory a run of ``n_steps`` holds at once [bytes]: the reference at every stage time (RK4 also
+    at the half steps), its copies at the samples, the recorder, and the History's poses and records."""
+    stride = 2 if rk4 else 1
+    per_sample = stride * (1 + 3 * nv) + (1 + 3 * nv) + 4 * nv + 2 * 16 + 3 + 4
+    return 8.0 * per_sample * (n_steps + 1)
 
 
 def _steps(duration: float, dt: float, control_period: float | None, *, default: bool = False) -> tuple[int, int]:
@@ -226,6 +155,7 @@ def simulate(
     allow_limit_violations: bool = False,
     progress: bool = False,
     divergence_threshold: float = 1e4,
+    backend: str = "pinocchio",
 ) -> History:
     """Simulate ``controller`` driving ``plant`` (default ``robot``) along ``trajectory``.
 
@@ -233,19 +163,22 @@ def simulate(
         robot: the nominal :class:`hybrid5dof.Robot` (joint names, limits, tool frame).
         trajectory: ``joint(t) -> JointSample`` (batched), with ``name``, ``duration``; Cartesian
             ones also ``task(t)`` for the tool reference.
-        controller: ``output(t, q, v, reference, x) -> (tau, x_dot)``, ``n_states``,
-            ``initial_state``, ``reset``, ``describe``.
+        controller: a :class:`hybrid5dof.control.Controller` (a subclass implementing
+            ``compute(t, q, v, reference, x) -> (tau, x_dot)``); its result's shapes are checked
+            once, at the start state, then ``compute`` runs at every stage unchecked.
         dt: integration step [s], > 0, at most :func:`max_stable_step` for a stiff controller
             (e.g. 2.48e-4 s with RK4 for the joint PID; 1e-4 s is a good choice there).
         duration: simulated time [s], a multiple of ``dt``; the trajectory's duration by default.
         integrator: ``"rk4"`` (4th order) or ``"semi-implicit-euler"`` (1st order, symplectic).
-        plant: the simulated robot (e.g. with perturbed parameters, see :func:`mass_perturbed`);
-            when ``None``, ``controller.plant_for(robot)``: ``robot`` itself, or with the
-            actuator dynamics the controller models (the joint PID's motor rotors, reflected
+        plant: the simulated robot (e.g. with perturbed parameters: ``machines.hybrid5dof.mass_perturbed``;
+            a :class:`hybrid5dof.Robot` is integrated by ABA on its model), or any dynamics object
+            with ``forward_dynamics(q, v, tau)``, integrated by it (e.g.
+            ``load_closed_loop().serial_model()``: the closed loop in serial coordinates); when
+            ``None``, ``controller.plant_for(robot)``: ``robot`` itself, or with the actuator dynamics the controller models (the joint PID's motor rotors, reflected
             inertia ``G²J`` and damping ``G²b``). It must have the same joints and pass
             ``controller.check_plant`` (the joint PID refuses a plant without its rotors).
-        closed_loop: integrate the whole machine with both parallel loops closed; τ1, τ2 are
-            sent to the screws as F1, F2 by virtual work.
+        closed_loop: integrate the plant's machine with its loops closed (its hooks'
+            ``closed_loop_model()``; the hybrid's τ1, τ2 go to the screws as F1, F2 by virtual work).
         control_period: ``None`` for continuous control; ``Ts`` (a multiple of dt) [s] for a
             sampled controller with zero-order hold.
         q0, v0: initial state (nv,); the reference's ``q(0)``, ``q̇(0)`` by default.
@@ -253,6 +186,9 @@ def simulate(
         allow_limit_violations: run a trajectory that leaves the joint limits.
         progress: show a tqdm progress bar.
         divergence_threshold: bound on every |q|, |v| component (SI) beyond which the run stops.
+        backend: ``"pinocchio"`` (the reference loop), ``"compiled"`` (the machine's compiled loop,
+            e.g. the hybrid's numba kernel; refused with :class:`InvalidInput` naming what it does not
+            support) or ``"auto"`` (compiled when supported; ``metadata["backend"]`` says which ran and why).
 
     Returns:
         The :class:`History` of the run, sampled every ``dt``.
@@ -265,7 +201,11 @@ def simulate(
     """
     _require(robot, "robot (a hybrid5dof.Robot)", ("model", "nq", "nv", "joint_names", "q_lower", "q_upper"))
     _require(trajectory, "trajectory", ("joint", "duration", "name"))
-    _require(controller, "controller", ("output", "initial_state", "reset"))
+    if not isinstance(controller, Controller):
+        raise InvalidInput(
+            "controller must be a hybrid5dof.control.Controller (subclass it and implement compute(t, q, v, "
+            f"reference, x) -> (tau, x_dot)); got {type(controller).__name__} {controller!r:.60}"
+        )
     dt = as_finite_float(dt, "dt")
     if dt <= 0.0:
         raise InvalidInput(f"dt must be > 0 s, got {dt!r}")
@@ -286,12 +226,12 @@ def simulate(
     if check_plant is not None:
         check_plant(plant)
     if closed_loop and plant_for is not None and plant_for(robot) is not robot:
-        # the whole machine has screw nuts where the serial chain has φ1/φ2 motors: rotors
-        # reflected to φ1, φ2 have no counterpart there, so the plant would be another machine
+        # a closed-loop machine is driven at its actuators, not at the robot's joints: rotors
+        # reflected to the joints have no counterpart there, so the plant would be another machine
         raise InvalidInput(
-            f"the {getattr(controller, 'name', type(controller).__name__)} adds motor rotors to the joints of the "
-            "serial chain; closed_loop=True drives the screws instead, where those rotors have no place. "
-            "Run it with closed_loop=False"
+            f"the {getattr(controller, 'name', type(controller).__name__)} adds motor rotors to the robot's joints; "
+            "closed_loop=True drives the machine's actuators instead (the hybrid's screws), where those rotors have "
+            "no place. Run it with closed_loop=False"
         )
     threshold = as_finite_float(divergence_threshold, "divergence_threshold")
     if threshold <= 0.0:
@@ -301,37 +241,37 @@ def simulate(
     period = None if control_period is None else as_finite_float(control_period, "control_period")
     n_steps, hold = _steps(duration, dt, period, default=default_duration)
     _check_step(controller, integrator, dt, period)
+    check_memory(_run_bytes(n_steps, robot.nv, integrator == "rk4"),
+                 f"simulate: {n_steps:,} steps of dt = {dt:g} s over {duration:g} s",
+                 "use a larger dt or a shorter duration")
     if disturbance is not None and not callable(disturbance):
         raise InvalidInput(f"disturbance must be callable(t, q, v) -> tau_ext, got {disturbance!r}")
 
     rk4 = integrator == "rk4"
     stride = 2 if rk4 else 1
     ref_times: Array = np.arange(stride * n_steps + 1, dtype=float) * (dt / stride)
-    sample_type, q_rows, qd_rows, qdd_rows = _reference_arrays(trajectory, ref_times, robot.nv)
+    q_rows, qd_rows, qdd_rows = _reference_arrays(trajectory, ref_times, robot.nv)
     t = ref_times[::stride].copy()
     q_ref, qd_ref, qdd_ref = (rows[::stride].copy() for rows in (q_rows, qd_rows, qdd_rows))
-    ignored: list[str] = []
-    if not allow_limit_violations:
-        _check_feasible(robot, trajectory, dt, q_ref, t)
-    elif getattr(robot, "params", None) is not None:
-        from .feasibility import check
-
-        # knowingly ignored: keep which limits the run breaks, and when, in the History
-        ignored = [violation.message() for violation in check(robot, trajectory, dt=dt).violations]
+    # the simulated window only, against the joint ranges and the machine's own hard limits
+    ignored = check_window(robot, trajectory, q_ref, t, allow=allow_limit_violations)
 
     q_start = q_ref[0].copy() if q0 is None else robot.check_q(q0, "q0")
     v_start = qd_ref[0].copy() if v0 is None else robot.check_v(v0, "v0")
-    model = ClosedLoopPlant(plant, disturbance) if closed_loop else SerialPlant(plant, disturbance)
+    compiled, backend_note = choose_backend(backend, robot, plant, controller, closed_loop=closed_loop,
+                                            disturbance=disturbance)
+    model = build_plant(robot, plant, closed_loop, disturbance) if compiled is None else None
     controller.reset()
     n_states = int(getattr(controller, "n_states", 0))
-    start_sample = sample_type(q_rows[0], qd_rows[0], qdd_rows[0])
+    start_sample = JointSample(q_rows[0], qd_rows[0], qdd_rows[0])
     x0 = np.asarray(controller.initial_state(q_start, v_start, start_sample), dtype=float).reshape(-1)
     if x0.shape != (n_states,) or not np.all(np.isfinite(x0)):
         raise InvalidInput(f"controller.initial_state must return a finite ({n_states},) array, got {x0!r}")
-    y0 = np.concatenate([model.initial_state(q_start, v_start), x0])
     record = Recorder(n_steps + 1, robot.nv)
-    # the controller's unchecked fast path when it has one: every shape was checked above
-    law, _ = controller_law(controller, q_rows, qd_rows, qdd_rows, sample_type)
+    if model is not None:
+        y0 = np.concatenate([model.initial_state(q_start, v_start), x0])
+        # compute at every stage, its result's shapes checked once here
+        law = stage_law(controller, q_rows, qd_rows, qdd_rows, q0=q_start, v0=v_start, x0=x0)
 
     bar = None
     if progress:
@@ -347,41 +287,21 @@ def simulate(
 
     start = time.perf_counter()
     try:
-        integrate(model, law, y0, dt, n_steps, method=integrator, hold_every=hold,
-                  threshold=threshold, record=record, on_progress=advance if bar is not None else None)
+        if model is None:
+            compiled.integrate(robot, plant, controller, integrator=integrator, closed_loop=closed_loop, hold_every=hold,
+                               dt=dt, n_steps=n_steps, threshold=threshold, q0=q_start, v0=v_start, x0=x0,
+                               q_rows=q_rows, qd_rows=qd_rows, qdd_rows=qdd_rows, record=record)
+        else:
+            integrate(model, law, y0, dt, n_steps, method=integrator, hold_every=hold,
+                      threshold=threshold, record=record, on_progress=advance if bar is not None else None)
     finally:
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - start
-    return _history(robot, plant, trajectory, controller, record, t, q_ref, qd_ref, qdd_ref, {
+    return build_history(robot, plant, trajectory, controller, record, t, q_ref, qd_ref, qdd_ref, {
         "integrator": integrator, "dt": dt, "control_period": period, "closed_loop": bool(closed_loop),
         "wall_time_s": wall, "real_time_factor": (n_steps * dt) / wall if wall > 0 else math.inf,
         "limit_violations_allowed": bool(allow_limit_violations), "limit_violations": ignored,
-        "disturbance": disturbance is not None,
+        "disturbance": disturbance is not None, "backend": backend_note,
         **({"plant": f"{plant.name} (built by the controller)"} if built and plant is not robot else {}),
     })
-
-
-def _history(robot: Any, plant: Any, trajectory: Any, controller: Any, record: Recorder, t: Array,
-             q_ref: Array, qd_ref: Array, qdd_ref: Array, info: dict[str, Any]) -> History:
-    tool_ref = None
-    if hasattr(trajectory, "task"):
-        tool_ref = np.array(np.asarray(trajectory.task(t).p), dtype=float)
-    else:  # a joint-space reference: the tool position it implies
-        tool_ref = _tool_poses(robot, q_ref)[:, :3, 3].copy()
-    screws, forces = _screw_records(robot, record.q, record.tau)
-    describe = controller.describe() if hasattr(controller, "describe") else {"name": str(controller)}
-    metadata = {
-        "trajectory": str(getattr(trajectory, "name", type(trajectory).__name__)),
-        "controller": str(describe.get("name", getattr(controller, "name", "controller"))),
-        "controller_params": describe,
-        "robot": str(robot.name),
-        "plant": "nominal model" if plant is robot else f"{plant.name} (perturbed plant)",
-        **info,
-    }
-    return History(
-        t=t, q=np.ascontiguousarray(record.q), qd=np.ascontiguousarray(record.v), qdd=record.qdd,
-        tau=record.tau, q_ref=q_ref, qd_ref=qd_ref, qdd_ref=qdd_ref, tool_pose=_tool_poses(robot, record.q),
-        tool_ref=tool_ref, X=screws, F=forces,
-        joint_names=list(robot.joint_names), units=joint_units(robot.model), metadata=metadata,
-    )

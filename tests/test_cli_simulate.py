@@ -41,8 +41,8 @@ def test_mass_error_and_sampled_control_flags(tmp_path, capsys):
 
 
 def test_infeasible_lissajous_fails_with_a_clear_message_unless_allowed(tmp_path, capsys):
-    code = main(["simulate", "--trajectory", "lissajous", "--duration", "0.2", "--out", str(tmp_path / "a"),
-                 "--no-progress"])
+    code = main(["simulate", "--trajectory", "lissajous", "--duration", "0.3", "--out", str(tmp_path / "a"),
+                 "--no-progress"])  # φ2 leaves its limit at 0.223 s: inside the simulated window
     assert code == 2
     error = capsys.readouterr().err
     assert "phi2" in error and "--allow-limit-violations" in error

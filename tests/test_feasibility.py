@@ -187,7 +187,9 @@ def test_generic_robot_without_screws():
     ur5 = load_example("ur5", with_geometry=False)
     move = trajectory.quintic(np.zeros(6), np.full(6, 1.0), 1.0)
     report = feasibility.check(ur5, move, dt=0.01)
-    assert report.feasible and report.screw_min is None and report.screw_force_source is None
+    assert report.feasible and report.extras == {} and not report.extra_lines  # no machine, no extras
+    with pytest.raises(AttributeError, match="screw_min"):
+        report.screw_min  # noqa: B018
     np.testing.assert_allclose(report.velocity_limits, np.asarray(ur5.model.velocityLimit))
     assert report.revolute == (True,) * 6
     assert "screw" not in report.summary()

@@ -210,7 +210,7 @@ def test_joint_pid_is_refused_on_the_closed_loop_plant():
     from hybrid5dof.control import IndependentJointPID
 
     robot = hybrid5dof.load()
-    with pytest.raises(InvalidInput, match="adds motor rotors .* closed_loop=True drives the screws"):
+    with pytest.raises(InvalidInput, match="adds motor rotors .* closed_loop=True drives the machine.s actuators"):
         hybrid5dof.simulate(robot, trajectory.saddle(), IndependentJointPID(robot), dt=1e-4, duration=0.01,
                             closed_loop=True)
 

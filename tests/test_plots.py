@@ -34,6 +34,7 @@ def test_figures_without_tool_reference_or_screws(tmp_path):
 
 def test_step_response_figure(tmp_path):
     response = pid_step_scenario(t_end=6.0, load_step_time=3.0)
+    (tmp_path / "sub").mkdir()  # a file's directory is never created (hybrid5dof._io)
     path = plots.plot_step_response(response, tmp_path / "sub" / "pid.png")
     assert path.parent.name == "sub" and _is_png(path)
 
@@ -97,7 +98,8 @@ def test_error_and_effort_panels_keep_one_unit_each(tmp_path, figures):
                                atol=1e-12)
     np.testing.assert_allclose(errors.axes[1].lines[0].get_ydata(), np.full(history.t.size, np.degrees(0.002)))
     np.testing.assert_allclose(errors.axes[2].lines[0].get_ydata(), 5.0)  # the constant 5 mm tool offset
-    assert _ylabels(efforts)[:3] == ["joint force [N]", "joint torque [N·m]", "screw force [N]"]
+    assert _ylabels(efforts)[:3] == ["joint force [N]", "joint torque [N·m]", "screw forces [N]"]  # the F channel
+    np.testing.assert_allclose(efforts.axes[2].lines[1].get_ydata(), -80.0 * history.t)  # F2 of synthetic()
     np.testing.assert_allclose(efforts.axes[1].lines[0].get_ydata(), -3.0 + history.t)
 
 

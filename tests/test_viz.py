@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import base64
 import importlib.metadata
+import json
 import re
 import socket
 from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 import pinocchio as pin
@@ -22,10 +22,14 @@ import umsgpack
 from hypothesis import given
 
 import hybrid5dof
+from hybrid5dof import control, trajectory
 from hybrid5dof.errors import InvalidInput, ViewerError
+from hybrid5dof.machines.hybrid5dof.hooks import tree_configuration
 from hybrid5dof.machines.hybrid5dof.kinematics import forward
+from hybrid5dof.machines.hybrid5dof.parallel import SINGULAR_PHI2, actuator_forces
 from hybrid5dof.machines.hybrid5dof.serial import build_full_model
-from hybrid5dof.viz import RobotScene, export_html, export_scene_html, frame_indices, tree_configuration
+from hybrid5dof.simulation import simulate
+from hybrid5dof.viz import RobotScene, export_html, export_scene_html, frame_indices
 from hybrid5dof.viz.live import LiveViewer, connect, start_server
 from tests.conftest import in_limit_q
 
@@ -85,6 +89,10 @@ def test_tree_configuration_rejects_bad_input() -> None:
     # past 90° the rod would cross the screws (cos φ2 < 0)
     with pytest.raises(InvalidInput, match=r"phi2 = 2.0 rad puts the swing rod parallel to or past the screws"):
         tree_configuration([0, 2.0, 0, 0, 0])
+    # one singularity threshold for every caller: the parallel pair's 89.9°, just below it is drawn
+    with pytest.raises(InvalidInput, match=r"need \|phi2\| < 89.9°"):
+        tree_configuration([0, SINGULAR_PHI2, 0, 0, 0])
+    assert np.all(np.isfinite(tree_configuration([0, SINGULAR_PHI2 - 1e-6, 0, 0, 0])))
 
 
 def test_bounds_enclose_the_gantry(machine: RobotScene) -> None:
@@ -108,36 +116,58 @@ def test_frame_indices_pick_nearest_samples_in_real_time() -> None:
             frame_indices(*bad)
 
 
-def _stand_in_history() -> SimpleNamespace:
-    t = np.linspace(0.0, 1.0, 101)
-    q = np.column_stack([0.2 + t, 0.3 * t, 0.4 + 0 * t, t, 0 * t])
-    ref = np.array([forward(x)[:3, 3] for x in q])
-    tau = np.column_stack([t, 2 * t, 3 * t, 4 * t, 5 * t])
-    return SimpleNamespace(t=t, q=q, tau=tau, screw_forces=tau[:, :2], tool_ref=ref, robot_name="stand-in")
+@pytest.fixture(scope="module")
+def run() -> hybrid5dof.History:
+    """A real History: 0.4 s of the saddle under computed torque (what ``hybrid5dof demo`` exports)."""
+    robot = hybrid5dof.load()
+    return simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), 2e-3, duration=0.4)
 
 
-def test_export_html_is_self_contained_and_animates_the_nuts(tmp_path: Path) -> None:
-    history = _stand_in_history()
-    html = export_html(history, tmp_path / "a.html", fps=10).read_text()
+def _panel(html: str) -> dict:
+    """The effort panel's data embedded in an exported page."""
+    found = re.search(r"var DATA = (\{.*?\});\n", html, re.S)
+    assert found is not None
+    return json.loads(found.group(1).replace("<\\/", "</"))
+
+
+def test_export_html_is_self_contained_and_animates_the_nuts(tmp_path: Path, run: hybrid5dof.History) -> None:
+    html = export_html(run, tmp_path / "a.html", fps=10).read_text()
     assert not re.search(r"<(script|link|img)[^>]+(src|href)=", html)  # nothing loaded from elsewhere
     assert set(re.findall(r"https?://[^\s\"'<>]+", html)) <= {"http://www.w3.org/1999/xhtml"}
-    assert "MeshCat.Viewer" in html and "stand-in" in html
+    assert "MeshCat.Viewer" in html and "hybrid5dof" in html
     commands = _commands(html)
     (animation,) = [c for c in commands if c["type"] == "set_animation"]
     clips = {a["path"]: a["clip"] for a in animation["animations"]}
     nut = clips["/meshcat/robot/visuals/nut_1_0"]
     keys = next(tr for tr in nut["tracks"] if tr["name"] == ".position")["keys"]
-    assert len(keys) == 11 and nut["fps"] == pytest.approx(10.0)
+    assert len(keys) == 5 and nut["fps"] == pytest.approx(10.0)
     for key in keys:
-        q = history.q[round(key["time"] * 10)]
+        q = run.q[round(key["time"] * 0.1 / 2e-3)]  # key times count frames (0.1 s), samples are 2 ms apart
         assert key["value"][1] == pytest.approx(-(q[0] - L3 / 2 * np.tan(q[1])), abs=1e-9)
     assert "/meshcat/robot/visuals/gantry_0" not in clips  # fixed parts are not keyed
     reference = next(c for c in commands if c["type"] == "set_object" and c["path"] == "/meshcat/paths/reference")
     assert reference["object"]["object"]["type"] == "Line"
 
 
+def test_exported_effort_panel_shows_the_screw_forces_of_a_real_history(tmp_path: Path,
+                                                                       run: hybrid5dof.History) -> None:
+    """The bug of issue 11: the panel read History attributes that do not exist and never showed F1/F2."""
+    panel = _panel(export_html(run, tmp_path / "f.html", fps=10).read_text())
+    labels = [ch["label"] for ch in panel["channels"]]
+    assert labels == ["τ1", "τ2", "τ3", "τ4", "τ5", "F1", "F2"]
+    assert [ch["unit"] for ch in panel["channels"]][5:] == ["N", "N"]
+    idx, _ = frame_indices(run.t, 10.0, 900)
+    # independent of the History's own channel: virtual work F = (∂X/∂φ)^{-T} (τ1, τ2) at the shown frames
+    forces = actuator_forces(run.q[idx, 1], run.tau[idx, :2])
+    for k, channel in enumerate(panel["channels"][5:]):
+        np.testing.assert_allclose(channel["values"], forces[:, k], rtol=1e-4, atol=1e-9)
+    assert panel["title"] == "hybrid5dof"
+
+
 def test_export_rejects_mismatched_history(tmp_path: Path) -> None:
-    history = SimpleNamespace(t=np.arange(3.0), q=np.zeros((3, 4)))
+    history = hybrid5dof.History(t=np.arange(3.0), q=np.zeros((3, 4)), qd=np.zeros((3, 4)), qdd=np.zeros((3, 4)),
+                                 tau=np.zeros((3, 4)), q_ref=np.zeros((3, 4)), qd_ref=np.zeros((3, 4)),
+                                 qdd_ref=np.zeros((3, 4)), tool_pose=np.tile(np.eye(4), (3, 1, 1)))
     with pytest.raises(InvalidInput, match=r"\(3, 5\)"):
         export_html(history, tmp_path / "x.html")
 

@@ -24,8 +24,8 @@ def run_demo(out_dir: str | Path, *, progress: bool = True) -> tuple[Any, dict[s
     from .. import control, trajectory
     from ..errors import Hybrid5dofError
     from ..machines.hybrid5dof.serial import load
+    from ..outputs import export_html, write_outputs
     from ..simulation import simulate
-    from .simulate import export_html, write_outputs
 
     robot = load()
     history = simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), 1e-3, progress=progress)
@@ -40,7 +40,7 @@ def run_demo(out_dir: str | Path, *, progress: bool = True) -> tuple[Any, dict[s
 
 
 def _run(args: argparse.Namespace) -> int:
-    from .simulate import prepare_output_dir
+    from ..outputs import prepare_output_dir
 
     start = time.perf_counter()
     prepare_output_dir(args.out)

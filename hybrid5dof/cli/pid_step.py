@@ -18,8 +18,9 @@ def metrics(response: Any) -> dict[str, Any]:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from .._io import write_text
     from ..control import pid_step_scenario
-    from .simulate import prepare_output_dir
+    from ..outputs import prepare_output_dir
 
     if args.out is not None:
         prepare_output_dir(args.out)
@@ -30,7 +31,7 @@ def _run(args: argparse.Namespace) -> int:
 
         out = Path(args.out)
         info["files"] = [str(plot_step_response(response, out / "pid_step.png")), str(out / "pid_step.json")]
-        (out / "pid_step.json").write_text(json.dumps(info, indent=2))
+        write_text(out / "pid_step.json", json.dumps(info, indent=2), "the metrics")
     if args.json:
         print(json.dumps(info, indent=2))
         return 0

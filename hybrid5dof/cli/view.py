@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .simulate import TRAJECTORIES, build_trajectory
+from ..machines.hybrid5dof.scenarios import TRAJECTORIES, build_trajectory
 
 __all__ = ["TRAJECTORIES", "register", "run"]
 
@@ -32,12 +32,15 @@ def _outside_limits(q: np.ndarray) -> str | None:
 def _check_arguments(args: argparse.Namespace) -> None:
     """Refuse bad values before a server is started (InvalidInput names the flag and the range)."""
     from ..errors import InvalidInput
-    from ..viz import tree_configuration
+    from ..machines.hybrid5dof.hooks import tree_configuration
 
     if not (np.isfinite(args.fps) and args.fps > 0.0):
         raise InvalidInput(f"--fps must be a positive number of frames per second, got {args.fps!r}")
     if not (np.isfinite(args.timeout) and args.timeout > 0.0):
         raise InvalidInput(f"--timeout must be a positive number of seconds, got {args.timeout!r}")
+    from ..viz.live import check_port
+
+    check_port(args.port, "--port")
     if args.trajectory is None:
         tree_configuration(args.q)  # finite, and the parallel loop can close (|phi2| < 90°)
 
@@ -47,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
     from ..viz.live import LiveViewer
 
     _check_arguments(args)
-    with LiveViewer(zmq_url=args.zmq_url, port=args.port, timeout=args.timeout) as viewer:
+    with LiveViewer(zmq_url=args.zmq_url, port=args.port, timeout=args.timeout, host=args.host) as viewer:
         print(f"meshcat viewer: {viewer.url}", flush=True)
         if args.trajectory is None:
             q = np.array(args.q, dtype=float)
@@ -80,7 +83,9 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--q", nargs=5, type=float, default=[0.6, 0.3, 0.6, 0.0, 0.0], metavar="Q",
                         help="configuration to show: φ1 φ2 φ3 φ4 φ5 (m, rad)")
     parser.add_argument("--zmq-url", default=None, help="join the meshcat server at this ZeroMQ URL")
-    parser.add_argument("--port", type=int, default=None, help="web port of the server started here")
+    parser.add_argument("--port", type=int, default=None, help="web port 1..65535 of the server started here")
+    parser.add_argument("--host", default="127.0.0.1",
+                        help="interface the server started here listens on (default 127.0.0.1; 0.0.0.0 for all)")
     parser.add_argument("--fps", type=float, default=30.0, help="animation frame rate [1/s]")
     parser.add_argument("--timeout", type=float, default=5.0, help="seconds allowed to reach the server")
     parser.add_argument("--once", action="store_true", help="send the scene and exit (do not keep serving)")

@@ -1,11 +1,11 @@
 """Animations of joint motions and standalone HTML export.
 
-:func:`export_html` turns a simulation ``History`` (duck-typed: ``t`` (N,), ``q`` (N, nq),
-optional ``tau`` (N, nv), ``screw_forces`` (N, 2), ``tool_poses`` (N, 4, 4),
-``tool_ref`` (N, 3) or ``None``, ``robot_name``) or a plain joint array into one HTML
-file that opens offline in any browser: meshcat's viewer with play/pause/scrub
-controls (a ``meshcat.animation.Animation``), the reference and actual tool paths as
-lines, the tool frame triad, and a panel with the efforts at the current time.
+:func:`export_html` turns a :class:`hybrid5dof.History` (``t``, ``q``, ``tau``, ``tool_pose``,
+``tool_ref``, its effort channels — the hybrid robot's screw forces F1, F2 —, ``metadata["robot"]``
+and the ``robot`` it ran on) or a plain joint array into one HTML file that opens offline in any
+browser: meshcat's viewer with play/pause/scrub controls (a ``meshcat.animation.Animation``), the
+reference and actual tool paths as lines, the tool frame triad, and a panel with the efforts at
+the current time (τ1..τn, then every effort channel).
 """
 
 from __future__ import annotations
@@ -19,7 +19,8 @@ import meshcat.geometry as mg
 import numpy as np
 from meshcat.animation import Animation
 
-from ..errors import InvalidInput, ViewerError
+from .._io import output_file, write_text
+from ..errors import InvalidInput
 from ..history import effort_unit, joint_units
 from ..robot import Robot
 from .overlay import Channel, overlay_html
@@ -87,21 +88,14 @@ def _effort_channels(robot: Robot, history: Any, idx: np.ndarray) -> list[Channe
         units = joint_units(robot.model)
         for j in range(min(tau.shape[1], len(robot.joint_names))):
             channels.append(Channel(f"τ{j + 1}", effort_unit(units[j]), tau[idx, j]))
-    forces = getattr(history, "screw_forces", None)
-    if forces is not None:
-        forces = np.asarray(forces, dtype=float)
-        channels += [Channel(f"F{i + 1}", "N", forces[idx, i]) for i in range(forces.shape[1])]
+    efforts = history.effort_channels() if hasattr(history, "effort_channels") else {}
+    for channel in efforts.values():  # what the robot's machine records, e.g. the screw forces F1, F2 [N]
+        channels += [Channel(label, channel.unit, channel.values[idx, k]) for k, label in enumerate(channel.labels)]
     return channels
 
 
 def _write(text: str, path: str | os.PathLike[str]) -> Path:
-    out = Path(path)
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise ViewerError(f"cannot write the HTML export to {out}: {exc}") from exc
-    return out
+    return write_text(path, text, "the HTML export")
 
 
 def _static_html(viewer: meshcat.Visualizer, extra: str, title: str) -> str:
@@ -119,9 +113,10 @@ def export_scene_html(
     Args:
         q: configuration (m, rad).
         path: output file.
-        robot: any Robot with a visual model; the whole hybrid machine when ``None``.
+        robot: any Robot with a visual model; the package's default robot (the hybrid machine) when ``None``.
         title: page title.
     """
+    output_file(path, "the HTML export")  # before any rendering
     scene = RobotScene(robot)
     q = scene.robot.check_q(q)
     scene.display(q)
@@ -139,6 +134,7 @@ def export_html(
     fps: float = 30.0,
     max_frames: int = 900,
     title: str | None = None,
+    decorate: Any = None,
 ) -> Path:
     """Write a standalone, offline HTML animation of a History (or of joint samples).
 
@@ -146,17 +142,21 @@ def export_html(
         history_or_q: a History (``t``, ``q`` and the optional fields of the module
             docstring), a joint array (N, nq) sampled at ``fps``, or one configuration (nq,).
         path: output ``.html`` file.
-        robot: the robot the motion belongs to; the whole hybrid machine when ``None``.
+        robot: the robot the motion belongs to; the History's own ``robot`` (set by ``simulate``), else
+            the package's default robot (the hybrid machine), when ``None``.
         fps: animation frame rate [1/s].
         max_frames: cap on the number of frames (long runs get fewer frames, real time kept).
-        title: panel heading; the History's ``robot_name`` (or the robot's name) by default.
+        title: panel heading; the History's ``metadata["robot"]`` (or the robot's name) by default.
+        decorate: ``decorate(scene)`` adds drawings to the :class:`RobotScene` before it is written
+            (e.g. ``hybrid5dof.viz.toolpath`` draws the tool axis along a path).
 
     Returns:
         The written path. Open it with ``#t=<seconds>`` to show a given time, stopped.
 
     Raises:
-        InvalidInput: shapes do not match the robot, non-finite values, bad fps/max_frames.
-        ViewerError: the file cannot be written.
+        InvalidInput: shapes do not match the robot (a History of another robot without ``robot=``),
+            non-finite values, bad fps/max_frames.
+        OutputError: the file cannot be written (its directory must exist).
     """
     if not hasattr(history_or_q, "q"):
         q = np.asarray(history_or_q, dtype=float)
@@ -164,14 +164,27 @@ def export_html(
             return export_scene_html(q, path, robot=robot, title=title)
         history_or_q = _Samples(np.arange(len(q)) / fps, q)
     history = history_or_q
-    scene = RobotScene(robot)
+    output_file(path, "the HTML export")  # before any rendering
+    ran_with = getattr(history, "robot", None)
+    scene = RobotScene(robot if robot is not None else ran_with)
     t = np.asarray(history.t, dtype=float)
     qs = np.asarray(history.q, dtype=float)
+    metadata = getattr(history, "metadata", None)
+    ran_on = metadata.get("robot") if isinstance(metadata, dict) else None
+    if robot is None and ran_with is None and ran_on is not None and str(ran_on) != scene.robot.name:
+        raise InvalidInput(
+            f"this History was simulated on the robot {ran_on!r}, not on the default {scene.robot.name!r}: "
+            "pass robot=<the Robot it ran on> to export_html"
+        )
     if qs.ndim != 2 or qs.shape != (len(t), scene.robot.nq) or not np.all(np.isfinite(qs)):
-        raise InvalidInput(f"history.q must be a finite ({len(t)}, {scene.robot.nq}) array, got shape {qs.shape}")
+        hint = " (the History of another robot? pass robot=<the Robot it ran on>)" if robot is None else ""
+        raise InvalidInput(
+            f"history.q must be a finite ({len(t)}, {scene.robot.nq}) array for {scene.robot.name!r}, "
+            f"got shape {qs.shape}{hint}"
+        )
     idx, clip_fps = frame_indices(t, fps, max_frames)
     step = max(1, len(t) // _MAX_PATH_POINTS)
-    poses = getattr(history, "tool_poses", None)
+    poses = getattr(history, "tool_pose", None)
     actual = (
         np.asarray(poses, dtype=float)[::step, :3, 3]
         if poses is not None
@@ -194,9 +207,11 @@ def export_html(
             with animation.at_frame(scene.viewer, k) as frame:
                 frame["reference_point"].set_transform(marker)
         scene.viewer.set_animation(animation, play=True, repetitions=1)
+    if decorate is not None:
+        decorate(scene)
     scene.frame_camera(lower, upper)
     scene.hide_webgl_background()
-    name = title or str(getattr(history, "robot_name", None) or scene.robot.name)
+    name = title or str(ran_on or scene.robot.name)
     extra = overlay_html(name, float(t[0]), clip_fps, _effort_channels(scene.robot, history, idx))
     return _write(_static_html(scene.viewer, extra, name), path)
 

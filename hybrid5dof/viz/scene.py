@@ -2,10 +2,10 @@
 
 :class:`RobotScene` loads a robot's visual ``GeometryModel`` into meshcat through
 Pinocchio's ``MeshcatVisualizer`` (colours from the URDF materials, meshes from their
-files). For the hybrid robot it shows the *whole machine*: the full tree of
-:func:`hybrid5dof.robot.build_full_model` (gantry, screws, nuts, blocks, swing rod,
-turntable, ram, arm, wrist, tool) with the parallel pair closed by
-:func:`tree_configuration`, so the nuts and blocks travel with X1, X2. Any other
+files). A robot whose machine has its own display (``robot.machine.display()``, a
+:class:`hybrid5dof.machine.Display`) is drawn through it: the hybrid robot as the *whole
+machine* (gantry, screws, nuts, blocks, swing rod, turntable, ram, arm, wrist, tool) with the
+parallel pair closed, so the nuts and blocks travel with X1, X2. Any other
 :class:`hybrid5dof.Robot` with a visual model is shown as it is.
 
 The scene is moved so that the robot's centre sits at meshcat's world origin: the
@@ -26,13 +26,12 @@ from numpy.typing import NDArray
 from pinocchio.visualize import MeshcatVisualizer
 from pinocchio.visualize.meshcat_visualizer import applyScalingOnHomegeneousTransform
 
-from .._checks import as_vector
 from ..errors import InvalidInput, ViewerError
-from ..machines.hybrid5dof.params import JOINT_NAMES, Params
+from ..machine import hooks_of
 from ..robot import Robot
 from .recorder import offline_visualizer
 
-__all__ = ["DEFAULT_VIEW_DIRECTION", "RobotScene", "tree_configuration"]
+__all__ = ["DEFAULT_VIEW_DIRECTION", "RobotScene", "default_robot"]
 
 Array = NDArray[np.float64]
 
@@ -42,25 +41,11 @@ _FOV_DEG = 40.0
 _TRIAD_COLOURS = (0xE02020, 0x20B020, 0x2040E0)
 
 
-def tree_configuration(q: Any, params: Params | None = None) -> Array:
-    """Full-tree configuration (11,) of the whole machine from the serial ``q`` (5,), loops closed.
+def default_robot() -> Robot:
+    """The package's default robot, ``hybrid5dof.load()`` (the reference hybrid machine), for ``robot=None``."""
+    from .. import load  # the package facade names the default; this module stays machine-free
 
-    Joint order X1, beta1, s1, X2, beta2, s2, phi1..phi5 (m, rad), computed by
-    :func:`hybrid5dof.loop_kinematics.tree_configuration` without the joint-limit check
-    (the viewer must also show infeasible motions, e.g. the report's Lissajous path).
-
-    Raises:
-        InvalidInput: ``q`` is not a finite 5-vector, or φ2 is within 1e-6 rad of ±90° or
-            beyond: the rod is parallel to, or would pass, the screws.
-    """
-    from ..machines.hybrid5dof.loop_kinematics import tree_configuration as closed_tree_configuration
-
-    q = as_vector(q, 5, "q")
-    if np.cos(q[1]) < 1e-6:  # at ±90° the loop cannot close; beyond it the rod would pass through the screws
-        raise InvalidInput(
-            f"phi2 = {float(q[1])!r} rad puts the swing rod parallel to or past the screws; need |phi2| < pi/2"
-        )
-    return np.asarray(closed_tree_configuration(q, params, check_limits=False), dtype=float)
+    return load()
 
 
 def _box_corners(lower: Array, upper: Array) -> Array:
@@ -69,16 +54,12 @@ def _box_corners(lower: Array, upper: Array) -> Array:
     return np.array([[x, y, z] for x in xs for y in ys for z in zs])
 
 
-def _is_hybrid(robot: Robot) -> bool:
-    return robot.params is not None and tuple(robot.joint_names) == JOINT_NAMES
-
-
 class RobotScene:
     """A robot loaded into a meshcat visualizer (offline recorder by default).
 
     Args:
-        robot: any :class:`hybrid5dof.Robot` with a ``visual_model``; the reference hybrid
-            robot when ``None`` (shown as the whole machine).
+        robot: any :class:`hybrid5dof.Robot` with a ``visual_model`` (or whose machine hooks give
+            a display); :func:`default_robot` when ``None``.
         viewer: a ``meshcat.Visualizer`` (live server or :func:`offline_visualizer`).
         root: name of the robot's node in the scene.
 
@@ -87,16 +68,12 @@ class RobotScene:
     """
 
     def __init__(self, robot: Robot | None = None, viewer: meshcat.Visualizer | None = None, *, root: str = "robot"):
-        if robot is None:
-            from ..machines.hybrid5dof.serial import load
-
-            robot = load()
+        robot = default_robot() if robot is None else robot
         self.robot = robot
-        self.hybrid = _is_hybrid(robot)
-        if self.hybrid:
-            from ..machines.hybrid5dof.serial import build_full_model
-
-            model, visual, _, _ = build_full_model(robot.params)
+        display = hooks_of(robot).display()
+        self._configuration = robot.check_q if display is None else display.configuration
+        if display is not None:
+            model, visual = display.model, display.visual_model
         else:
             if robot.visual_model is None:
                 raise ViewerError(f"robot {robot.name!r} has no visual_model to draw; load it with its geometry")
@@ -113,10 +90,13 @@ class RobotScene:
 
     # -- configurations and placements -----------------------------------------------------
     def display_configuration(self, q: Any) -> Array:
-        """The configuration of the drawn model for the robot configuration ``q`` (nq,)."""
-        if self.hybrid:
-            return tree_configuration(q, self.robot.params)
-        return self.robot.check_q(q)
+        """The configuration of the drawn model for the robot configuration ``q`` (nq,).
+
+        Raises:
+            InvalidInput: ``q`` is not a finite (nq,) vector, or the machine cannot draw it (e.g. the
+                hybrid's parallel pair at its singularity).
+        """
+        return np.asarray(self._configuration(q), dtype=float)
 
     def placements(self, q: Any) -> dict[str, Array]:
         """Node name → 4×4 transform (base frame, m) of every visual at configuration ``q``."""

@@ -16,6 +16,7 @@ from ...inertia import check_inertia
 from ...robot import Robot
 from . import description
 from ._resolve import resolve_params
+from .hooks import HybridHooks
 from .params import JOINT_NAMES, REFERENCE, Params
 
 __all__ = ["PARALLEL_JOINTS", "build_full_model", "load"]
@@ -75,6 +76,7 @@ def load(params: Params | None = None) -> Robot:
     # (it never validates inertias, and a singular M makes ABA return NaN).
     check_model_inertias(model)
     robot = Robot(model, "tool", visual_model=visual, collision_model=collision, name="hybrid5dof",
-                  lower=p.lower, upper=p.upper, friction=JointFriction.from_params(p), params=p)
+                  lower=p.lower, upper=p.upper, friction=JointFriction.from_params(p), machine=HybridHooks(p),
+                  params=p)
     check_mass_matrix(robot)
     return robot

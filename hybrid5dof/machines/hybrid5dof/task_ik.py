@@ -14,20 +14,24 @@ differentiated once and twice gives the exact joint rates (the position rows of 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import SingularConfiguration, UnreachablePose
 from ...trajectory.base import JointSample, TaskSample
 from .kinematics import inverse_position
+from .parallel import SINGULAR_PHI2
 from .params import Params
 
 __all__ = ["joint_from_task"]
 
 Array = NDArray[np.float64]
 
-#: cos φ2 below this is treated as the φ2 = ±90° singularity of J0.
-_SINGULAR_COS = 1e-9
+#: cos φ2 at or below this is the parallel pair's singularity |φ2| ≥ SINGULAR_PHI2 (89.9°), one rule for
+#: every caller; J0 itself is singular at φ2 = ±90°, and the joint rates grow like 1 / cos φ2 towards it.
+_SINGULAR_COS = math.cos(SINGULAR_PHI2)
 
 
 def _first(mask: NDArray[np.bool_]) -> int:
@@ -68,11 +72,12 @@ def joint_from_task(task: TaskSample, times: Array, psi: float, phi5: float, par
     # every point has |px| ≤ L1 here, so each is solvable (limits are not applied)
     q, _ = inverse_position(p, psi, phi5, params, within_limits=False)
     sin2, cos2 = np.sin(q[:, 1]), np.cos(q[:, 1])
-    if np.any(cos2 < _SINGULAR_COS):
-        i = _first(cos2 < _SINGULAR_COS)
+    if np.any(cos2 <= _SINGULAR_COS):
+        i = _first(cos2 <= _SINGULAR_COS)
         raise SingularConfiguration(
-            f"tool point {_point(p[i])} at t = {times[i]:.6g} s has |px| = L1 = {L1:g} m (φ2 = ±90°): "
-            f"J0 is singular there and the joint rates are unbounded"
+            f"tool point {_point(p[i])} at t = {times[i]:.6g} s needs |φ2| = {math.degrees(math.acos(cos2[i])):.4g}° "
+            f"≥ 89.9° (|px| = {abs(p[i, 0]):.6g} m, L1 = {L1:g} m): the parallel pair's singularity, next to "
+            "φ2 = ±90° where J0 is singular and the joint rates are unbounded"
         )
     qd = np.zeros_like(q)
     qdd = np.zeros_like(q)
