@@ -66,7 +66,7 @@ class HybridLoopModel:
 
     The robot's joint efforts ``τ`` map to the actuators by virtual work,
     ``[F1, F2] = (∂X/∂φ)⁻ᵀ [τ1, τ2]``, then ``[F1, F2, τ3, τ4, τ5]`` drive the tree
-    (:meth:`hybrid5dof.ClosedLoopRobot.forward_dynamics`).
+    (:meth:`hybrid5dof.ClosedLoopRobot.tree_forward_dynamics`).
     """
 
     def __init__(self, loop: Any) -> None:
