@@ -257,3 +257,18 @@ def test_urdf_holds_the_issue_numbers():
     pin.framesForwardKinematics(model, data, np.array([0.3, 0.0, 0.0, 0.0]))
     b1 = data.oMi[model.getJointId("beta1")].translation
     np.testing.assert_allclose(b1, [-A + LP * math.cos(0.3), 0.0, LP * math.sin(0.3)], atol=1e-15)
+
+
+def test_the_meshcat_view_draws_the_closed_tree(bar, tmp_path):
+    """viewer_robot() + export_html write the page; the drawn tip frame sits at the hand model's P."""
+    from hybrid5dof.machines.five_bar import viewer_robot
+    from hybrid5dof.viz import RobotScene, export_html
+
+    robot = viewer_robot()
+    qs = np.array([bar.tree_configuration(np.radians([120.0 - k, 60.0 + k])) for k in range(3)])
+    page = export_html(qs, tmp_path / "five_bar.html", robot=robot, fps=30.0, title="five-bar test")
+    assert "five-bar test" in page.read_text()
+    scene = RobotScene(robot)
+    placements = scene.placements(qs[1])
+    np.testing.assert_allclose(placements["tool_frame"][[0, 2], 3], HAND_P(*np.radians([119.0, 61.0])).ravel(),
+                               atol=1e-12)

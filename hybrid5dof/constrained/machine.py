@@ -44,6 +44,7 @@ class ClosedLoopMachine:
         name: the machine's name.
         friction: joint friction over the independent coordinates (none when ``None``).
         hooks: the machine's :class:`hybrid5dof.machine.MachineHooks` (``None``: none).
+        params: the machine's parameter set (kept as :attr:`params`; the core never reads it).
 
     Attributes:
         nq, nv: number of independent coordinates. B: actuation matrix (nv_tree×n_actuated).
@@ -55,7 +56,7 @@ class ClosedLoopMachine:
 
     def __init__(
         self, tree: ConstrainedTree, closure_map: ClosureMap, actuated: tuple[int, ...], *, name: str,
-        friction: JointFriction | None = None, hooks: Any = None,
+        friction: JointFriction | None = None, hooks: Any = None, params: Any = None,
     ) -> None:
         if len(actuated) != closure_map.n:
             raise ModelError(f"{name}: {len(actuated)} actuated joints for {closure_map.n} independent coordinates; "
@@ -65,6 +66,7 @@ class ClosedLoopMachine:
         self.actuated = tuple(actuated)
         self.name = name
         self.machine = hooks
+        self.params = params
         self.nq = self.nv = closure_map.n
         self.model, self.data = tree.model, tree.data
         self.B = np.zeros((tree.model.nv, len(actuated)))

@@ -6,7 +6,7 @@
 from __future__ import annotations
 
 from .closure import SINGULAR_SINE, FiveBarClosureMap
-from .description import URDF_PATH, build_tree, render_urdf
+from .description import URDF_PATH, build_tree, render_urdf, viewer_robot
 from .machine import FiveBarHooks, load_five_bar
 from .params import JOINT_NAMES, REFERENCE, FiveBarParams
 
@@ -21,4 +21,5 @@ __all__ = [
     "build_tree",
     "load_five_bar",
     "render_urdf",
+    "viewer_robot",
 ]

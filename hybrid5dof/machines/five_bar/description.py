@@ -22,9 +22,11 @@ import pinocchio as pin
 from ..._resources import robot_description_dir
 from ...dh.urdf_export import UNLIMITED_URDF_BOUND
 from ...errors import InvalidInput
+from ...robot import Robot
+from ...urdf_loader import from_urdf
 from .params import REFERENCE, FiveBarParams
 
-__all__ = ["TIP_FRAMES", "URDF_PATH", "build_tree", "render_urdf", "write_reference_urdf"]
+__all__ = ["TIP_FRAMES", "URDF_PATH", "build_tree", "render_urdf", "viewer_robot", "write_reference_urdf"]
 
 #: The frames at P on leg 1 and leg 2 (they coincide when the loop is closed).
 TIP_FRAMES = ("p_1", "p_2")
@@ -123,6 +125,17 @@ def build_tree(params: FiveBarParams | None = None) -> pin.Model:
     model = pin.buildModelFromXML(render_urdf(p))
     model.gravity.linear = np.array([0.0, 0.0, -p.gravity])
     return model
+
+
+def viewer_robot(params: FiveBarParams | None = None) -> Robot:
+    """The five-bar's tree as a :class:`hybrid5dof.Robot` with its visual geometry (tool frame ``p_1``).
+
+    For the viewer: ``hybrid5dof.viz.export_html(q_tree_samples, path, robot=viewer_robot())``
+    draws tree configurations (N, 4) such as ``machine.tree_configuration(θ)`` along a motion.
+    """
+    robot = from_urdf(render_urdf(params), TIP_FRAMES[0], name="five_bar")
+    robot.model.gravity.linear = np.array([0.0, 0.0, -(REFERENCE if params is None else params).gravity])
+    return robot
 
 
 def write_reference_urdf(path: Path | None = None) -> Path:

@@ -76,7 +76,5 @@ def load_five_bar(
         model, (CLOSURE,), actuated, kp=kp, kd=kd, accuracy=float(accuracy), mu=float(mu), max_iter=int(max_iter),
         probe=closure_map.tree_configuration(np.radians([120.0, 60.0])), name="five-bar",
     )
-    machine = ClosedLoopMachine(tree, closure_map, actuated, name="five_bar", hooks=FiveBarHooks(closure_map))
-    machine.params = p  # type: ignore[attr-defined]
-    return machine
+    return ClosedLoopMachine(tree, closure_map, actuated, name="five_bar", hooks=FiveBarHooks(closure_map), params=p)
 
