@@ -9,6 +9,8 @@ Prints, from one run:
   the control law and aba for the plant, once per stage; also rnea + aba, which is what the
   computed torque and the plant actually call), timed in alternation with the simulations and
   keeping the best of ``REPEATS`` so that a busy machine perturbs both alike;
+* the process (CPU) time of each whole ``simulate`` call (setup included), which a busy shared
+  machine perturbs much less than the wall time;
 * the sampled-mode (zero-order hold) tracking error at 1 kHz, 500 Hz and 250 Hz.
 
 Figures are provisional on a shared machine.
@@ -67,24 +69,28 @@ def main() -> None:
     print(f"saddle {saddle.duration:g} s at 1 kHz ({steps} steps), computed torque, continuous control, "
           f"best of {REPEATS}")
     print(f"{'integrator':>20} {'controller':>17} {'wall [s]':>9} {'× real time':>12} {'target':>7} "
-          f"{'÷ crba+nle+aba':>15} {'÷ rnea+aba':>11} {'max |e|':>9}")
+          f"{'÷ crba+nle+aba':>15} {'÷ rnea+aba':>11} {'max |e|':>9} {'cpu [s]':>8} {'× rt (cpu)':>10}")
     for integrator, stages, target in (("rk4", 4, 25), ("semi-implicit-euler", 1, 100)):
         calls = stages * steps + 1
         controllers = (control.ComputedTorque(robot), UserComputedTorque(robot))
         walls = {c.name: np.inf for c in controllers}
+        cpus = dict(walls)  # process time of the whole simulate call: robust to a busy machine, setup included
         raw = raw_rnea = np.inf
         errors = {}
         for _ in range(REPEATS):  # alternate simulations and bare calls
             raw = min(raw, raw_pinocchio_time(robot, calls))
             raw_rnea = min(raw_rnea, raw_pinocchio_time(robot, calls, rnea=True))
             for ctrl in controllers:
+                cpu = time.process_time()
                 history = simulate(robot, saddle, ctrl, 1e-3, integrator=integrator)
+                cpus[ctrl.name] = min(cpus[ctrl.name], time.process_time() - cpu)
                 walls[ctrl.name] = min(walls[ctrl.name], history.metadata["wall_time_s"])
                 errors[ctrl.name] = float(np.max(np.abs(history.error)))
         for ctrl in controllers:
             wall = walls[ctrl.name]
             print(f"{integrator:>20} {ctrl.name:>17} {wall:9.3f} {saddle.duration / wall:12.1f} {target:>6}× "
-                  f"{wall / raw:15.2f} {wall / raw_rnea:11.2f} {errors[ctrl.name]:9.2e}")
+                  f"{wall / raw:15.2f} {wall / raw_rnea:11.2f} {errors[ctrl.name]:9.2e} {cpus[ctrl.name]:8.3f} "
+                  f"{saddle.duration / cpus[ctrl.name]:10.1f}")
         print(f"{'':>20} {'bare crba+nle+aba':>17} {raw:9.3f} {saddle.duration / raw:12.1f}")
         print(f"{'':>20} {'bare rnea+aba':>17} {raw_rnea:9.3f} {saddle.duration / raw_rnea:12.1f}")
     print("\nsampled control (zero-order hold), RK4 at dt = 1 ms, computed torque:")

@@ -340,3 +340,17 @@ def test_sliding_mode_closed_loop_is_the_slotine_li_law_written_out(robot, q, v,
     s_dot = (robot.forward_dynamics(q, v, tau) - qd_ddot) + lam * e_dot
     saturated = np.clip(s / phi, -1.0, 1.0)  # linear inside |s| < φ, ±1 outside
     np.testing.assert_allclose(M @ s_dot + C @ s, -M @ (kd * s) - K * saturated, rtol=1e-7, atol=1e-6)
+
+
+@given(q=in_limit_q(), v=any_v(), qd=in_limit_q(), qd_dot=any_v(), qd_ddot=any_v(10.0))
+def test_output_is_compute_on_checked_inputs(robot, q, v, qd, qd_dot, qd_ddot) -> None:
+    """The checked entry converts (lists, any sample type) and hands compute the same numbers."""
+    from hybrid5dof.trajectory import JointSample
+
+    for controller in (ComputedTorque(robot), SlidingMode(robot), PDGravity(robot, 100.0, 10.0),
+                       IndependentJointPID(robot)):
+        x = np.linspace(-1.0, 1.0, controller.n_states)
+        checked = controller.output(0.0, list(q), list(v), Sample(list(qd), list(qd_dot), list(qd_ddot)), list(x))
+        bare = controller.compute(0.0, q, v, JointSample(qd, qd_dot, qd_ddot), x)
+        for got, expected in zip(checked, bare, strict=True):
+            np.testing.assert_array_equal(got, expected, err_msg=controller.name)

@@ -158,7 +158,9 @@ class IndependentJointPID(Controller):
         model = robot.model.copy()
         model.armature = armature + self.armature
         params = None if robot.params is None else self.plant_params(robot.params)
+        # the same robot otherwise: limits, machine hooks and parameters (with the rotors) carried over
         plant = Robot(model, robot.tool_frame, visual_model=robot.visual_model, collision_model=robot.collision_model,
+                      lower=robot.q_lower, upper=robot.q_upper, machine=getattr(robot, "machine", None),
                       params=params, name=f"{robot.name} + motor rotors")
         friction = robot.friction
         plant.friction = JointFriction(viscous + self.viscous_friction, friction.coulomb, friction.velocity_scale)
