@@ -60,7 +60,14 @@ class ConvergenceError(Hybrid5dofError, RuntimeError):
 
 
 class SimulationDiverged(Hybrid5dofError, RuntimeError):
-    """A simulation produced non-finite or exploding states."""
+    """A simulation produced non-finite or exploding states, or left the machine's valid region.
+
+    Attributes:
+        history: the run up to the last valid sample (a ``hybrid5dof.History``) when
+            ``simulate`` could keep one, else ``None``.
+    """
+
+    history: object = None
 
 
 class ViewerError(Hybrid5dofError, RuntimeError):

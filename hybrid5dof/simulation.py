@@ -20,7 +20,8 @@ from numpy.typing import NDArray
 from ._checks import as_finite_float
 from ._memory import check_memory
 from .control.base import Controller
-from .errors import InvalidInput
+from .divergence import first_invalid_row, prefill, region_error, with_partial_history
+from .errors import InvalidInput, SimulationDiverged
 from .history import History
 from .integrators import INTEGRATORS, Recorder, integrate
 from .run_history import build_history, build_plant, check_window
@@ -268,6 +269,7 @@ def simulate(
     if x0.shape != (n_states,) or not np.all(np.isfinite(x0)):
         raise InvalidInput(f"controller.initial_state must return a finite ({n_states},) array, got {x0!r}")
     record = Recorder(n_steps + 1, robot.nv)
+    prefill(record)  # NaN rows: what a divergence left unreached is recognisable (the partial History)
     if model is not None:
         y0 = np.concatenate([model.initial_state(q_start, v_start), x0])
         # compute at every stage, its result's shapes checked once here
@@ -285,6 +287,10 @@ def simulate(
             bar.update(steps - done[0])
         done[0] = steps
 
+    def partial(part: Any, rows: int) -> History:
+        return build_history(robot, plant, trajectory, controller, part, t[:rows], q_ref[:rows], qd_ref[:rows],
+                             qdd_ref[:rows], {"integrator": integrator, "dt": dt, "diverged": True})
+
     start = time.perf_counter()
     try:
         if model is None:
@@ -294,9 +300,18 @@ def simulate(
         else:
             integrate(model, law, y0, dt, n_steps, method=integrator, hold_every=hold,
                       threshold=threshold, record=record, on_progress=advance if bar is not None else None)
+    except SimulationDiverged as exc:  # keep the run up to its last valid sample in exc.history
+        invalid = first_invalid_row(robot, record, threshold)
+        with_partial_history(exc, n_steps + 1 if invalid is None else invalid[0], partial, record)
+        raise
     finally:
         if bar is not None:
             bar.close()
+    invalid = first_invalid_row(robot, record, threshold)  # e.g. past the hybrid's φ2 singularity
+    if invalid is not None:
+        error = region_error(invalid[0], invalid[1], t, integrator)
+        with_partial_history(error, invalid[0], partial, record)
+        raise error
     wall = time.perf_counter() - start
     return build_history(robot, plant, trajectory, controller, record, t, q_ref, qd_ref, qdd_ref, {
         "integrator": integrator, "dt": dt, "control_period": period, "closed_loop": bool(closed_loop),

@@ -119,7 +119,7 @@ def test_unwritable_html_is_a_one_line_error(tmp_path, capsys):
     code = main(["simulate", "--duration", "0.01", "--out", str(tmp_path / "run"), "--html",
                  str(blocker / "page.html"), "--no-progress"])
     assert code == 2
-    assert "cannot write the outputs" in capsys.readouterr().err
+    assert "cannot write the animation --html" in capsys.readouterr().err  # checked before the run
 
 
 def test_closed_loop_plant_with_the_serial_or_the_exact_controller_model(tmp_path, capsys):

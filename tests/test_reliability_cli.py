@@ -1,0 +1,198 @@
+"""Issue 16 at the command line: every bad input a one-line error with exit code 1 or 2, no traceback.
+
+Classes covered: 1 (outputs that cannot be written, for every command that writes), 4 (runs and
+samplings too large for memory, refused before allocating, with the estimate and the limit),
+8 (``info`` outside the limits, ``--voxel 0`` before the sampling, negative numbers in scientific
+notation as flag values) and the CLI's own safety nets (OSError, MemoryError, signals).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from hybrid5dof.cli import main
+
+#: The commands that write a directory of outputs, with flags making them quick.
+DIRECTORY_COMMANDS = {
+    "simulate": ["simulate", "--duration", "0.01", "--no-progress"],
+    "demo": ["demo", "--no-progress"],
+    "pid-step": ["pid-step"],
+}
+
+
+def _forbid_sampling(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Make any workspace sampling fail the test: the checks must come before it."""
+    import importlib
+
+    for module in ("hybrid5dof.workspace", "hybrid5dof.machines.hybrid5dof.workspace"):
+        try:
+            target = importlib.import_module(module)
+        except ImportError:
+            continue
+        monkeypatch.setattr(target, "sample_workspace", lambda *a, **k: pytest.fail("sampled before the check"),
+                            raising=False)
+
+
+def _one_line_error(capsys: pytest.CaptureFixture[str], command: str) -> str:
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith(f"hybrid5dof {command}: error: "), err
+    return lines[0]
+
+
+def _bad_directories(tmp_path: Path) -> dict[str, Path]:
+    blocker = tmp_path / "a_file"
+    blocker.write_text("in the way")
+    return {"a file": blocker, "under a file": blocker / "out", "read-only /sys": Path("/sys/hybrid5dof_h16")}
+
+
+@pytest.mark.parametrize("case", ["a file", "under a file", "read-only /sys"])
+@pytest.mark.parametrize("command", list(DIRECTORY_COMMANDS))
+def test_an_output_directory_that_cannot_be_created_is_refused_before_any_work(tmp_path, capsys, command, case):
+    out = _bad_directories(tmp_path)[case]
+    if case == "read-only /sys" and not Path("/sys/kernel").is_dir():
+        pytest.skip("needs the read-only /sys")
+    assert main([*DIRECTORY_COMMANDS[command], "--out", str(out)]) == 2
+    line = _one_line_error(capsys, command)
+    assert "cannot create the output directory --out" in line and str(out) in line
+
+
+@pytest.mark.parametrize("command", ["simulate", "pid-step"])
+def test_an_output_file_blocked_inside_the_directory_is_a_clean_error(tmp_path, capsys, command):
+    """The directory exists but a file inside it cannot be written: a directory has its name."""
+    name = {"simulate": "history.csv", "pid-step": "pid_step.png"}[command]
+    (tmp_path / name).mkdir()
+    assert main([*DIRECTORY_COMMANDS[command], "--out", str(tmp_path)]) == 2
+    line = _one_line_error(capsys, command)
+    assert str(tmp_path / name) in line and "is a directory" in line
+
+
+def _bad_files(tmp_path: Path, suffix: str) -> dict[str, tuple[Path, str]]:
+    blocker = tmp_path / "a_file"
+    blocker.write_text("in the way")
+    (tmp_path / f"a_dir{suffix}").mkdir()
+    return {
+        "missing parent": (tmp_path / "missing" / f"x{suffix}", "does not exist"),
+        "under a file": (blocker / f"x{suffix}", "is not a directory"),
+        "a directory": (tmp_path / f"a_dir{suffix}", "is a directory"),
+    }
+
+
+@pytest.mark.parametrize("case", ["missing parent", "under a file", "a directory"])
+def test_workspace_plot_path_is_checked_before_the_sampling(tmp_path, capsys, monkeypatch, case):
+    _forbid_sampling(monkeypatch)
+    path, reason = _bad_files(tmp_path, ".png")[case]
+    assert main(["workspace", "--samples", "1000", "--out", str(path)]) == 2
+    line = _one_line_error(capsys, "workspace")
+    assert reason in line and str(path) in line
+    assert not (tmp_path / "missing").exists()
+
+
+@pytest.mark.parametrize("case", ["missing parent", "under a file", "a directory"])
+def test_simulate_html_path_is_checked_before_the_run(tmp_path, capsys, case):
+    path, reason = _bad_files(tmp_path, ".html")[case]
+    code = main(["simulate", "--duration", "0.01", "--no-progress", "--out", str(tmp_path / "run"),
+                 "--html", str(path)])
+    assert code == 2
+    line = _one_line_error(capsys, "simulate")
+    assert reason in line and str(path) in line and "--html" in line
+    assert not (tmp_path / "run" / "history.csv").exists()  # refused before the simulation
+
+
+# -- class 4: memory -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("flags", [["--dt", "1e-9"], ["--duration", "1e7"], ["--dt", "1e-7", "--duration", "100"]])
+def test_simulate_too_long_for_memory_is_refused_with_the_estimate(tmp_path, capsys, flags):
+    assert main(["simulate", "--no-progress", "--out", str(tmp_path), *flags]) == 2
+    line = _one_line_error(capsys, "simulate")
+    assert "needs ≈" in line and ("TiB" in line or "GiB" in line)
+    assert "over the limit of 4 GiB" in line and "HYBRID5DOF_MEMORY_LIMIT" in line
+
+
+def test_the_memory_limit_is_configurable(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("HYBRID5DOF_MEMORY_LIMIT", "64K")
+    assert main(["simulate", "--no-progress", "--duration", "1", "--out", str(tmp_path)]) == 2
+    assert "over the limit of 64 KiB" in _one_line_error(capsys, "simulate")
+    monkeypatch.setenv("HYBRID5DOF_MEMORY_LIMIT", "lots")
+    assert main(["simulate", "--no-progress", "--duration", "1", "--out", str(tmp_path)]) == 2
+    assert "HYBRID5DOF_MEMORY_LIMIT='lots' must be a positive size" in _one_line_error(capsys, "simulate")
+
+
+@pytest.mark.parametrize("samples", ["100000000", "10000000000"])
+def test_workspace_too_many_samples_is_refused_before_sampling(capsys, monkeypatch, samples):
+    _forbid_sampling(monkeypatch)
+    assert main(["workspace", "--samples", samples]) == 2
+    line = _one_line_error(capsys, "workspace")
+    assert f"--samples {int(samples):,}" in line and "needs ≈" in line and "limit" in line
+
+
+# -- class 8: messages that name the right thing ------------------------------------------------------
+
+@pytest.mark.parametrize(("argv", "expected"), [
+    (["0.6", "30", "0.6", "0", "0"],
+     "phi2 = 30 rad is outside its limits [-0.925025, 0.925025] rad (given in degrees? add --deg)"),
+    (["600", "0.1", "0.6", "0", "0"], "phi1 = 600 m is outside its limits [-0.2, 1.8] m (given in mm? add --mm)"),
+    (["0.6", "0.1", "1.5", "0", "0"], "phi3 = 1.5 m is outside its limits [0, 1.2] m"),
+    (["0.6", "60", "0.6", "0", "0", "--deg"], "phi2 = 1.0472 rad is outside its limits [-0.925025, 0.925025] rad"),
+])
+def test_info_warns_about_a_configuration_outside_the_limits(capsys, argv, expected):
+    assert main(["info", *argv]) == 0
+    out = capsys.readouterr().out
+    assert f"warning: {expected}" in out
+    assert out.count("warning:") == 1
+    if "--deg" in argv or "1.5" in argv:
+        assert "add --" not in out  # no unit hint when the flag was given or the value is plausible
+
+
+def test_info_in_limits_has_no_warning_and_json_lists_none(capsys):
+    assert main(["info", "0.6", "0.1", "0.6", "3", "-3"]) == 0
+    assert "warning" not in capsys.readouterr().out
+    assert main(["info", "0.6", "0.1", "0.6", "0", "0", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["outside_limits"] == []
+
+
+@pytest.mark.parametrize("voxel", ["0", "-0.05", "nan", "inf"])
+def test_workspace_voxel_is_refused_before_the_sampling(capsys, monkeypatch, voxel):
+    _forbid_sampling(monkeypatch)
+    assert main(["workspace", "--voxel", voxel]) == 2
+    assert "--voxel" in _one_line_error(capsys, "workspace")
+
+
+@pytest.mark.parametrize(("flags", "message"), [
+    (["--dt", "-1e-3"], "dt must be > 0 s, got -0.001"),
+    (["--dt", "-1E-3"], "dt must be > 0 s, got -0.001"),
+    (["--duration", "-2.5e-1"], "-0.25"),
+    (["--mass-error", "-2e0"], "mass error must be > -1"),
+])
+def test_negative_numbers_in_scientific_notation_reach_the_checks(tmp_path, capsys, flags, message):
+    assert main(["simulate", "--no-progress", "--out", str(tmp_path), *flags]) == 2
+    line = _one_line_error(capsys, "simulate")
+    assert message in line and "expected one argument" not in line
+
+
+def test_negative_scientific_positionals_parse(capsys):
+    assert main(["info", "0.6", "-1e-1", "0.6", "-2.5E-1", "0", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["q"][1] == pytest.approx(-0.1)
+
+
+# -- the CLI's safety nets -------------------------------------------------------------------------
+
+@pytest.mark.parametrize(("raised", "code", "text"), [
+    (OSError(28, "No space left on device"), 1, "No space left on device"),
+    (MemoryError(), 1, "out of memory"),
+    (PermissionError(13, "Permission denied", "/somewhere"), 1, "Permission denied"),
+])
+def test_unexpected_system_errors_are_one_line(capsys, monkeypatch, raised, code, text):
+    import hybrid5dof.cli.info as info
+
+    def boom(*args, **kwargs):
+        raise raised
+
+    monkeypatch.setattr(info, "summary", boom)
+    assert main(["info"]) == code
+    assert text in _one_line_error(capsys, "info")
