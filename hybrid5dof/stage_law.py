@@ -49,7 +49,8 @@ def stage_law(controller: Controller, q_rows: Array, qd_rows: Array, qdd_rows: A
         )
     nv = q_rows.shape[1]
     if controller.nv != nv:
-        raise InvalidInput(f"the {controller.name} drives nv = {controller.nv} joints, the robot has {nv}")
+        hint = " (a subclass sets self.nv, its number of joints, in __init__)" if controller.nv == 0 else ""
+        raise InvalidInput(f"the {controller.name} drives nv = {controller.nv} joints, the robot has {nv}{hint}")
     compute = controller.compute
     check_output(controller, compute(0.0, q0, v0, JointSample(q_rows[0], qd_rows[0], qdd_rows[0]), x0), 0.0)
 

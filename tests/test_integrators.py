@@ -219,8 +219,18 @@ def test_an_object_that_is_not_a_controller_is_refused_with_the_way_out(robot):
 def test_a_controller_for_another_robot_size_is_refused(robot):
     two = hybrid5dof.Robot(pin.buildSampleModelManipulator(), "effector_body")
     hold = trajectory.quintic(Q_START, Q_START, 0.01)
-    with pytest.raises(InvalidInput, match=r"the computed torque drives nv = 6 joints, the robot has 5"):
+    with pytest.raises(InvalidInput, match=r"the computed torque drives nv = 6 joints, the robot has 5$"):
         simulate(robot, hold, control.ComputedTorque(two), 1e-3)
+
+    class NoSize(control.Controller):
+        name = "sizeless"
+
+        def compute(self, t, q, v, reference, x):
+            return np.zeros(5), np.zeros(0)
+
+    with pytest.raises(InvalidInput, match=r"the sizeless drives nv = 0 joints, the robot has 5 \(a subclass sets "
+                                           r"self.nv, its number of joints, in __init__\)"):
+        simulate(robot, hold, NoSize(), 1e-3)
 
 
 # -- the built-in controllers in the loops ------------------------------------------------------
