@@ -18,6 +18,7 @@ from .apt import UNIT_LENGTHS, parse_apt, read_apt
 from .errors import ProgramError
 from .gcode import parse_gcode, read_gcode
 from .geometry import ArcMove, LinearMove, PathPoint
+from .metrics import tool_axis_error
 from .motion import Hold, Piece, ToolMotion, ToolMotionPath, identity_law
 from .path import MotionLimits, PartFrame, ToolPath
 from .scurve import SCurve
@@ -43,6 +44,7 @@ __all__ = [
     "read_apt",
     "read_gcode",
     "read_program",
+    "tool_axis_error",
 ]
 
 #: File suffixes read as APT CL data; everything else is read as G-code.

@@ -111,10 +111,12 @@ def _goto(args: list[str], state: _AptState, line: int) -> None:
         raise state.error(line, "GOTO cuts at the feed but no FEDRAT was programmed before it (or use RAPID)")
     move = LinearMove(state.position, point, state.axis, axis, 0.0 if rapid else float(state.feed or 0.0),
                       rapid=rapid, line=line)
+    if move.turn > math.pi - 1e-9:
+        raise state.error(line, "the tool axis turns by 180° from the last point: the great circle between "
+                                "them is undefined (add an intermediate point)")
     if move.length == 0.0 and move.turn < SAME_AXIS:
         state.notes.append(f"line {line}: GOTO to the current point and axis (no motion)")
     else:
-        move.at(np.zeros(1))  # a 180° axis flip raises here, with the line
         state.moves.append(move)
     state.position, state.axis = point, axis
 

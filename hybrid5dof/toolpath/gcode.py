@@ -105,7 +105,7 @@ class _GcodeState:
         self.absolute = True
         self.motion: int | None = None
         self.feed: float | None = None
-        self.position = np.zeros(3)  # program units
+        self.position = np.zeros(3)  # [m]: the unit may change between lines
         self.ended = 0
         self.moves: list[LinearMove | ArcMove] = []
         self.notes: list[str] = []
@@ -142,27 +142,30 @@ def _line_words(words: list[tuple[str, float]], error: Any) -> tuple[dict[str, i
 
 
 def _target(state: _GcodeState, values: dict[str, float]) -> Array:
+    """The programmed end point [m]."""
     target = state.position.copy()
+    scale = state.scale()
     for i, name in enumerate(_AXES):
         if name in values:
-            target[i] = values[name] if state.absolute else state.position[i] + values[name]
+            target[i] = values[name] * scale if state.absolute else state.position[i] + values[name] * scale
     return target
 
 
 def _arc(state: _GcodeState, motion: int, target: Array, values: dict[str, float], error: Any, line: int) -> ArcMove:
-    start = state.position
+    start, scale = state.position, state.scale()
     if "K" in values:
         raise error("K is not an arc word in the XY plane (G17)")
     chord = target[:2] - start[:2]
     if "R" in values:
         if "I" in values or "J" in values:
             raise error("an arc takes either R or I/J, not both")
-        radius_word = values["R"]
+        radius_word = values["R"] * scale
         d = float(np.linalg.norm(chord))
         if d == 0.0:
             raise error("an R-format arc cannot be a full circle (use I/J)")
         if d > 2.0 * abs(radius_word) * (1.0 + 1e-9):
-            raise error(f"R = {radius_word:g} is too small for the chord {d:g} (needs |R| ≥ {d / 2:g})")
+            raise error(f"R = {values['R']:g} is too small for the chord {d / scale:g} (needs |R| ≥ "
+                        f"{d / (2 * scale):g}, units of the program)")
         h = math.sqrt(max(0.0, radius_word**2 - 0.25 * d * d))
         left = np.array([-chord[1], chord[0]]) / d
         side = (1.0 if motion == 3 else -1.0) * (1.0 if radius_word > 0 else -1.0)
@@ -170,26 +173,24 @@ def _arc(state: _GcodeState, motion: int, target: Array, values: dict[str, float
     else:
         if "I" not in values and "J" not in values:
             raise error(f"G{motion} needs the centre (I, J) or a radius R")
-        centre = start[:2] + np.array([values.get("I", 0.0), values.get("J", 0.0)])
+        centre = start[:2] + np.array([values.get("I", 0.0), values.get("J", 0.0)]) * scale
     r0 = float(np.linalg.norm(start[:2] - centre))
     r1 = float(np.linalg.norm(target[:2] - centre))
-    scale = state.scale()
-    tolerance = max(ARC_RADIUS_TOLERANCE[0] / scale, ARC_RADIUS_TOLERANCE[1] * r0)
+    tolerance = max(ARC_RADIUS_TOLERANCE[0], ARC_RADIUS_TOLERANCE[1] * r0)
     if r0 == 0.0 or abs(r1 - r0) > tolerance:
-        raise error(f"arc end is {r1:g} from the centre but the start {r0:g} (units of the program): "
-                    f"they must agree within {tolerance:g}")
+        raise error(f"arc end is {r1 / scale:g} from the centre but the start {r0 / scale:g} (units of the "
+                    f"program): they must agree within {tolerance / scale:g}")
     a0 = math.atan2(start[1] - centre[1], start[0] - centre[0])
     a1 = math.atan2(target[1] - centre[1], target[0] - centre[0])
-    full = bool(np.allclose(chord, 0.0, atol=1e-12))
+    full = bool(np.allclose(chord, 0.0, atol=1e-15))
     if motion == 3:
         sweep = 2.0 * math.pi if full else (a1 - a0) % (2.0 * math.pi)
     else:
         sweep = -2.0 * math.pi if full else -((a0 - a1) % (2.0 * math.pi))
     assert state.feed is not None
-    return ArcMove(centre=np.array([centre[0], centre[1], start[2]]) * scale, normal=np.array([0.0, 0.0, 1.0]),
-                   e1=np.array([1.0, 0.0, 0.0]), radius=r0 * scale, start_angle=a0, sweep=sweep,
-                   rise=(target[2] - start[2]) * scale, axis=state.axis, feed=state.feed, line=line,
-                   radius_change=(r1 - r0) * scale)
+    return ArcMove(centre=np.array([centre[0], centre[1], start[2]]), normal=np.array([0.0, 0.0, 1.0]),
+                   e1=np.array([1.0, 0.0, 0.0]), radius=r0, start_angle=a0, sweep=sweep,
+                   rise=target[2] - start[2], axis=state.axis, feed=state.feed, line=line, radius_change=r1 - r0)
 
 
 def _line(state: _GcodeState, words: list[tuple[str, float]], line: int, error: Any) -> None:
@@ -203,6 +204,8 @@ def _line(state: _GcodeState, words: list[tuple[str, float]], line: int, error: 
     if "distance" in groups:
         state.absolute = groups["distance"] == 90
     if "F" in values:
+        if not values["F"] > 0.0:
+            raise error(f"the feed F must be > 0, got F{values['F']:g}")
         state.feed = feed_in_si(values["F"], state.scale(), line)
     for word in ("S", "T"):
         if word in values:
@@ -223,9 +226,8 @@ def _line(state: _GcodeState, words: list[tuple[str, float]], line: int, error: 
     if state.motion in (0, 1) and any(a in values for a in "IJR"):
         raise error(f"I, J, R belong to arcs, not to G{state.motion}")
     target = _target(state, values)
-    scale = state.scale()
     if state.motion in (0, 1):
-        move: LinearMove | ArcMove = LinearMove(state.position * scale, target * scale, state.axis, state.axis,
+        move: LinearMove | ArcMove = LinearMove(state.position, target, state.axis, state.axis,
                                                 0.0 if state.motion == 0 else float(state.feed or 0.0),
                                                 rapid=state.motion == 0, line=line)
     else:
@@ -270,6 +272,10 @@ def parse_gcode(text: str, source: str = "<string>", *, tool_axis: Any = (0.0, 0
             continue
         if any(letter == "N" for letter, _ in tokens[1:]):
             raise error("an N sequence number must start the line")
+        letters = [letter for letter, _ in tokens if letter not in "GM"]
+        twice = sorted({letter for letter in letters if letters.count(letter) > 1})
+        if twice:
+            raise error(f"word {twice[0]} appears twice on one line")
         _line(state, _through_gcodeparser(tokens, error), number, error)
     if not state.moves:
         raise ProgramError(source, max(1, len(text.splitlines())), "the program has no motion")

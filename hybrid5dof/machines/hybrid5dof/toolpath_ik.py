@@ -85,8 +85,11 @@ class ToolPathTrajectory(Trajectory):
                 at_pole, direction = entry_at_pole(piece)
                 if not at_pole:
                     break
-                if direction is not None:
-                    self._psi_ref = float(unwrap_near(departure_limit(direction, float(branch)), start_phi2))
+                if direction is not None:  # φ4 is held until then: φ4 = limit − φ2 where the axis leaves
+                    start = np.array([piece.start])
+                    phi2 = float(joint_from_task(self._task_of(motion, start), start, 0.0, 0.0, self.params).q[0, 1])
+                    phi4 = float(unwrap_near(departure_limit(direction, float(branch)) - phi2, 0.0))
+                    self._psi_ref = start_phi2 + phi4
                     break
         plans, dwells = self._plan(motion)
         if dwells:
@@ -125,6 +128,7 @@ class ToolPathTrajectory(Trajectory):
 
     def _plan(self, motion: ToolMotionPath) -> tuple[list[PiecePlan], dict[int, float]]:
         pieces = motion.pieces
+        self.motion_for_plan = motion
         plans: list[PiecePlan] = []
         dwells: dict[int, float] = {}
         psi_prev, phi5_prev = self._psi_ref, 0.0
@@ -153,9 +157,18 @@ class ToolPathTrajectory(Trajectory):
                                     math.sqrt(_QUINTIC_ACCEL * turn / self.spin_acceleration), 1e-3)
                 psi_prev = leave[0]
             plan = plan_piece(piece, psi_prev, phi5_prev)
+            if plan.kind == "hold" and not isinstance(piece.geometry, Hold):
+                plan = self._hold_phi4(piece, plan)
             plans.append(plan)
             psi_prev, phi5_prev = plan.psi_end, plan.phi5_end
         return plans, dwells
+
+    def _hold_phi4(self, piece: Any, plan: PiecePlan) -> PiecePlan:
+        """At the pole φ4 is free: keep it still while the tip moves (ψ = φ2 + φ4 follows φ2)."""
+        ends = np.array([piece.start, piece.end])
+        phi2 = joint_from_task(self._task_of(self.motion_for_plan, ends), ends, 0.0, 0.0, self.params).q[:, 1]
+        phi4 = plan.psi_start - float(phi2[0])
+        return PiecePlan("hold", plan.psi_start, float(phi2[1]) + phi4, plan.phi5_start, plan.phi5_end, phi4=phi4)
 
     # -- evaluation --------------------------------------------------------------------------
     def _closed_form(self, plan: PiecePlan, u: Array, axis: Array) -> tuple[Array, Array]:
@@ -199,7 +212,9 @@ class ToolPathTrajectory(Trajectory):
         for k in np.unique(index):
             mask = index == k
             plan, piece = self.plans[k], self.motion.pieces[k]
-            if plan.kind == "hold":
+            if plan.kind == "hold" and plan.phi4 is not None:
+                phi5[mask] = plan.phi5_start  # ψ = φ2 + φ4 (held): set in _joint from φ2
+            elif plan.kind == "hold":
                 psi[mask], phi5[mask] = plan.psi_start, plan.phi5_start
             elif plan.kind == "spin":
                 law = polynomial_scaling("quintic", piece.duration)
@@ -226,6 +241,11 @@ class ToolPathTrajectory(Trajectory):
         position = joint_from_task(TaskSample(sample.p, sample.v, sample.a), times, 0.0, 0.0, self.params)
         psi, phi5, psi_d, phi5_d, psi_dd, phi5_dd = self._orientation(index, u, ud, udd, sample, times)
         q, qd, qdd = position.q.copy(), position.qd.copy(), position.qdd.copy()
+        for k in np.unique(index):
+            held = self.plans[k].phi4
+            if held is not None:
+                mask = index == k
+                psi[mask], psi_d[mask], psi_dd[mask] = q[mask, 1] + held, qd[mask, 1], qdd[mask, 1]
         q[:, 3], q[:, 4] = psi - q[:, 1], phi5
         qd[:, 3], qd[:, 4] = psi_d - qd[:, 1], phi5_d
         qdd[:, 3], qdd[:, 4] = psi_dd - qdd[:, 1], phi5_dd

@@ -53,6 +53,8 @@ class PiecePlan:
         u, psi, phi5: the grid (M,) and the continuous angles on it [rad] (``"path"`` only).
         psi_start, psi_end, phi5_start, phi5_end: the angles at the piece's ends [rad].
         turn: ψ change of a ``"spin"`` piece [rad].
+        phi4: for a ``"hold"`` piece moving the tip with the axis at the pole, the φ4 held [rad]
+            (ψ = φ2 + φ4 follows φ2 there: φ4 does not move); ``None`` holds ψ.
     """
 
     kind: str
@@ -64,6 +66,7 @@ class PiecePlan:
     psi: Array | None = None
     phi5: Array | None = None
     turn: float = 0.0
+    phi4: float | None = None
 
 
 def _axes(piece: Piece, u: Array) -> tuple[Array, Array]:

@@ -1,0 +1,133 @@
+"""Time law of tool paths: the double-S profile by hand, feeds never exceeded, tips on segments and arcs."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from hybrid5dof.errors import InvalidInput
+from hybrid5dof.toolpath import MotionLimits, PartFrame, SCurve, parse_apt, parse_gcode
+
+
+def test_scurve_phases_by_hand():
+    # v·j = 50 ≥ a² = 4: constant-jerk phases Tj = a/j, Ta = Tj + v/a, cruise Tv = D/v − Ta
+    curve = SCurve(2.0, 1.0, 2.0, 50.0)
+    assert curve.jerk_time == pytest.approx(0.04)
+    assert curve.accel_time == pytest.approx(0.54)
+    assert curve.duration == pytest.approx(2.0 + 0.54)
+    # short move: no cruise, no constant acceleration (h < 2a³/j²): Tj = (h/2j)^(1/3)
+    short = SCurve(1e-4, 1.0, 2.0, 50.0)
+    assert short.duration == pytest.approx(4.0 * (1e-4 / 100.0) ** (1.0 / 3.0))
+
+
+@given(st.floats(1e-6, 5.0), st.floats(0.01, 3.0), st.floats(0.05, 20.0), st.floats(0.5, 500.0))
+def test_scurve_respects_every_limit(distance, speed, acceleration, jerk):
+    curve = SCurve(distance, speed, acceleration, jerk)
+    t = np.linspace(0.0, curve.duration, 4001)
+    s, sd, sdd = curve(t)
+    assert s[0] == 0.0 and s[-1] == pytest.approx(distance, rel=1e-12)
+    assert sd[0] == sd[-1] == 0.0 and abs(sdd[-1]) < 1e-9 * acceleration + 1e-12
+    assert np.all(sd <= speed * (1 + 1e-9)) and np.all(np.abs(sdd) <= acceleration * (1 + 1e-9))
+    assert np.all(np.diff(s) >= -1e-15)
+    # jerk by differences of the acceleration: within the limit (one sample may straddle a switch)
+    jerks = np.abs(np.diff(sdd) / np.diff(t))
+    assert np.all(jerks <= jerk * (1 + 1e-6))
+    # velocity and acceleration are the derivatives of position (central differences)
+    h = t[1] - t[0]
+    np.testing.assert_allclose((s[2:] - s[:-2]) / (2 * h), sd[1:-1], atol=jerk * h * h + 1e-9 * speed)
+
+
+def test_scurve_refuses_bad_limits():
+    with pytest.raises(InvalidInput, match="speed"):
+        SCurve(1.0, 0.0, 1.0, 1.0)
+    with pytest.raises(InvalidInput, match="distance"):
+        SCurve(-1.0, 1.0, 1.0, 1.0)
+
+
+PROGRAM = """UNITS/MM
+MULTAX/ON
+GOTO/0,0,0,0,0,1
+FEDRAT/1200,MMPM
+GOTO/100,0,0,0,0,1
+GOTO/100,50,20,0.5,0,0.8660254
+RAPID
+GOTO/0,50,20,0.5,0,0.8660254
+FINI
+"""
+
+
+def test_feed_is_never_exceeded_and_the_tip_stays_on_the_segments():
+    path = parse_apt(PROGRAM)
+    origin = np.array([0.1, -1.2, -1.9])
+    motion = path.timed(PartFrame(origin), MotionLimits(rapid_speed=0.1, acceleration=1.0, jerk=20.0))
+    t = np.linspace(0.0, motion.duration, 20001)
+    sample = motion.motion(t)
+    speed = np.linalg.norm(sample.v, axis=1)
+    pieces = np.searchsorted(motion.starts, t, side="right") - 1
+    points = path.points + origin
+    feed = [0.02, 0.02, 0.1]
+    for k in range(3):
+        on = pieces == k
+        assert speed[on].max() <= feed[k] * (1 + 1e-12)
+        # by differences of the positions too (independent of the analytic velocity)
+        steps = np.linalg.norm(np.diff(sample.p[on], axis=0), axis=1) / np.diff(t[on])
+        assert steps.max() <= feed[k] * (1 + 1e-9)
+        a, b = points[k], points[k + 1]
+        along = np.clip((sample.p[on] - a) @ (b - a) / ((b - a) @ (b - a)), 0.0, 1.0)
+        off = np.linalg.norm(sample.p[on] - (a + along[:, None] * (b - a)), axis=1)
+        assert off.max() < 1e-15 + 1e-12
+    # the long first segment cruises at the feed; every programmed point is reached at rest
+    assert speed[pieces == 0].max() == pytest.approx(0.02, rel=1e-9)
+    ends = motion.motion(np.append(motion.starts, motion.duration))
+    np.testing.assert_allclose(ends.p, points, atol=1e-15)
+    np.testing.assert_allclose(ends.v, 0.0, atol=1e-15)
+
+
+def test_tool_axis_is_slerped_on_the_great_circle():
+    path = parse_apt(PROGRAM)
+    motion = path.timed()
+    piece = motion.pieces[1]
+    t = np.linspace(piece.start, piece.end, 501)
+    axis = motion.motion(t).axis
+    a0, a1 = path.axes[1], path.axes[2]
+    normal = np.cross(a0, a1) / np.linalg.norm(np.cross(a0, a1))
+    np.testing.assert_allclose(np.linalg.norm(axis, axis=1), 1.0, atol=1e-15)
+    assert np.abs(axis @ normal).max() < 1e-15 * 10
+    total = math.acos(a0 @ a1)
+    assert np.all(np.arccos(np.clip(axis @ a0, -1, 1)) + np.arccos(np.clip(axis @ a1, -1, 1)) <= total + 1e-7)
+    # the turn respects the angular speed limit (default 1.5 rad/s) by differences
+    turn = np.arccos(np.clip(np.sum(axis[1:] * axis[:-1], axis=1), -1, 1)) / np.diff(t)
+    assert turn.max() <= MotionLimits().angular_speed * (1 + 1e-6)
+
+
+def test_arc_tip_stays_on_the_circle_and_centripetal_limit_holds():
+    path = parse_gcode("G1 X10 F6000\nG3 X10 Y0 I-10 J0\n")  # a full circle of radius 10 mm at 100 mm/s
+    limits = MotionLimits(acceleration=0.5)
+    motion = path.timed(None, limits)
+    piece = motion.pieces[1]
+    t = np.linspace(piece.start, piece.end, 4001)
+    sample = motion.motion(t)
+    radius = np.linalg.norm(sample.p[:, :2], axis=1)
+    np.testing.assert_allclose(radius, 0.010, atol=1e-16 * 100)
+    np.testing.assert_allclose(sample.p[:, 2], 0.0, atol=0.0)
+    speed = np.linalg.norm(sample.v, axis=1)
+    assert speed.max() <= math.sqrt(0.5 * 0.010) * (1 + 1e-9)  # v²/r ≤ a, below the 0.1 m/s feed
+    # the velocity is the derivative of the position (central differences)
+    h = t[1] - t[0]
+    # truncation error of the difference: h²/6 · |p'''|, the tangential jerk (50 m/s³) plus the turning
+    # terms 3 v a_t / r + v³/r² (≈ 15 m/s³ here): 100 m/s³ bounds it
+    np.testing.assert_allclose((sample.p[2:] - sample.p[:-2]) / (2 * h), sample.v[1:-1], atol=100.0 * h * h / 6)
+
+
+def test_motion_limits_and_part_frame_are_checked():
+    with pytest.raises(InvalidInput, match="rapid_speed"):
+        MotionLimits(rapid_speed=-1.0)
+    with pytest.raises(InvalidInput, match="rotation"):
+        PartFrame(np.zeros(3), np.diag([1.0, 1.0, -1.0]))
+    yaw = PartFrame(np.array([1.0, 0, 0]), np.array([[0.0, -1, 0], [1, 0, 0], [0, 0, 1]]))
+    placed = parse_apt(PROGRAM).placed(yaw)
+    np.testing.assert_allclose(placed.moves[0].end, [1.0, 0.1, 0.0], atol=1e-15)  # part x → base y
