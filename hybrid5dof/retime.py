@@ -27,7 +27,8 @@ from ._checks import as_finite_float
 from .errors import InfeasibleTrajectory, InvalidInput
 from .trajectory.base import JointSample, Trajectory
 
-__all__ = ["PathConstraint", "RetimedTrajectory", "UniformlySlowed", "retime", "uniformly_slowed"]
+__all__ = ["PathConstraint", "RetimedTrajectory", "UniformlySlowed", "load_retimed", "retime", "save_retimed",
+           "uniformly_slowed"]
 
 Array = NDArray[np.float64]
 
@@ -87,6 +88,38 @@ class RetimedTrajectory(Trajectory):
         path = self.source.joint(s)
         q, qs, qss = (np.atleast_2d(x) for x in path)
         return JointSample(q, qs * sd[:, None], qs * sdd[:, None] + qss * (sd * sd)[:, None])
+
+
+def save_retimed(path: Any, retimed: RetimedTrajectory) -> Any:
+    """Write the timing of ``retimed`` (grid, ṡ, the source's name and duration) to an ``.npz``; returns the path.
+
+    The path itself is not stored: :func:`load_retimed` rebuilds the trajectory on the source.
+    """
+    from pathlib import Path
+
+    path = Path(path)
+    np.savez(path, grid=retimed.grid, sd=retimed.sd, source=np.array(retimed.source.name),
+             source_duration=np.array(retimed.source.duration), name=np.array(retimed.name))
+    return path
+
+
+def load_retimed(path: Any, source: Trajectory) -> RetimedTrajectory:
+    """The :class:`RetimedTrajectory` saved by :func:`save_retimed`, on ``source`` (the same path).
+
+    Raises:
+        InvalidInput: the file is not such an archive, or ``source`` is not the trajectory it was made from.
+    """
+    try:
+        with np.load(path, allow_pickle=False) as archive:
+            grid, sd = np.array(archive["grid"]), np.array(archive["sd"])
+            name, source_name = str(archive["name"]), str(archive["source"])
+            source_duration = float(archive["source_duration"])
+    except (OSError, KeyError, ValueError) as exc:
+        raise InvalidInput(f"{str(path)!r} is not a retimed-trajectory archive (save_retimed): {exc}") from exc
+    if source.name != source_name or abs(source.duration - source_duration) > 1e-9 * max(1.0, source_duration):
+        raise InvalidInput(f"{str(path)!r} retimes {source_name!r} ({source_duration:g} s), not {source.name!r} "
+                           f"({source.duration:g} s)")
+    return RetimedTrajectory(source, grid, sd, name)
 
 
 class UniformlySlowed(Trajectory):
@@ -188,6 +221,13 @@ def retime(trajectory: Trajectory, *, velocity_limits: Any, acceleration_limits:
     path = _SourcePath(trajectory)
     grid = np.linspace(0.0, trajectory.duration, grid_points + 1)
     q, qs, qss = (np.atleast_2d(x) for x in trajectory.joint(grid))
+    still = np.linalg.norm(qs, axis=1) <= 1e-9 * max(1.0, float(np.max(np.linalg.norm(qs, axis=1))))
+    if np.any(still):  # there ṡ is undetermined (any timing keeps q): TOPP-RA's sets degenerate
+        where = float(grid[np.argmax(still)])
+        raise InvalidInput(
+            f"trajectory {trajectory.name!r} stands still at t = {where:.6g} s (q̇ = 0): retiming needs a path that "
+            "moves at every point; trim its rests or give it a path parameter that never stops"
+        )
     joint_limits = [tc.JointVelocityConstraint(np.column_stack([-np.minimum(vlim, 1e12), np.minimum(vlim, 1e12)])),
                     tc.JointAccelerationConstraint(np.column_stack([-alim, alim]))]
     # the speed-dependent terms start at rest (ṡ = 0) and follow the solutions, half-damped: a guess

@@ -24,7 +24,7 @@ from ...errors import InvalidInput
 from .actuators import HybridActuators, drive_plant_params
 from .params import Params
 
-__all__ = ["actuator_pid", "drive_plant", "record_drives", "through_drives"]
+__all__ = ["actuator_pid", "check_closed_loop", "drive_plant", "drive_plant_params", "record_drives", "through_drives"]
 
 
 def _params_of(robot: Any) -> Params:
@@ -53,6 +53,19 @@ def actuator_pid(robot: Any, q0: Any = None, *, feedforward: bool = True) -> Dri
 def through_drives(controller: Any, params: Params) -> ThroughDrives:
     """``controller``'s joint efforts commanded as currents of the drives of ``params``."""
     return ThroughDrives(controller, HybridActuators(params), params.drives.bank())
+
+
+def check_closed_loop(closed_loop: bool) -> None:
+    """Refuse the drives on the serial chain: the machine's motors turn the screws X1, X2, not φ1, φ2.
+
+    Raises:
+        InvalidInput: ``closed_loop`` is false (CLI: ``--drives`` / ``actuator-pid`` without ``--closed-loop``).
+    """
+    if not closed_loop:
+        raise InvalidInput(
+            "the drives act on the real actuators X1, X2 (the screw nuts), φ3, φ4, φ5 of the whole machine: "
+            "pass --closed-loop (simulate(..., closed_loop=True)); the serial chain has no screws to drive"
+        )
 
 
 def drive_plant(params: Params) -> Any:

@@ -27,7 +27,7 @@ from ...trajectory.base import Trajectory
 from .actuators import HybridActuators, actuator_loads, drive_plant_params, utilisation
 from .params import Params
 
-__all__ = ["INSTANT_KINDS", "DriveConstraint", "limit_utilisation", "retime_machine"]
+__all__ = ["INSTANT_KINDS", "DriveConstraint", "limit_profiles", "limit_utilisation", "retime_machine"]
 
 Array = NDArray[np.float64]
 
@@ -84,30 +84,52 @@ class DriveConstraint:
         return a, b, c, -upper, upper, sd_max
 
 
-def limit_utilisation(trajectory: Trajectory, params: Params, *, samples: int = 2000, thermal: bool = False,
-                      loop: Any = None) -> dict[str, Any]:
-    """Every ratio of need to limit along ``trajectory``, sampled at ``samples + 1`` evenly spaced times.
+def limit_profiles(trajectory: Trajectory, params: Params, *, samples: int = 2000,
+                   loop: Any = None) -> tuple[Array, dict[str, Array], Any]:
+    """Ratio of need to limit at ``samples + 1`` evenly spaced times, per kind of :data:`INSTANT_KINDS`.
 
     Computed from the trajectory's own ``q, q̇, q̈`` with the closed-loop machine's inverse dynamics
     (:func:`~.actuators.actuator_loads`): independent of how the timing was found.
 
     Returns:
-        ``{"per_motor": {kind: [5 ratios]}, "joint_velocity": [5], "joint_acceleration": [5],
-        "worst": float}``; ``worst`` is the largest of :data:`INSTANT_KINDS` (and ``rms_torque``
-        with ``thermal``).
+        ``(times (N,), {kind: ratios (N, 5)}, loads)``: motors for the drive kinds, joints for
+        ``joint_velocity`` / ``joint_acceleration``.
     """
     times = np.linspace(0.0, trajectory.duration, samples + 1)
     q, qd, qdd = (np.atleast_2d(x) for x in trajectory.joint(times))
     loads = actuator_loads(params, times, q, qd, qdd, loop=loop)
+    d = params.drives.bank()
+    profiles = {
+        "voltage": np.abs(loads.voltage) / d.voltage_limit,
+        "current": np.abs(loads.current) / d.current_limit,
+        "speed": np.abs(loads.speed) / d.max_speed,
+        "screw_force": np.abs(loads.screw_force) / d.effort_limit,
+        "joint_velocity": np.abs(qd) / np.asarray(params.velocity_limits),
+        "joint_acceleration": np.abs(qdd) / np.asarray(params.drives.acceleration_limits),
+    }
+    return times, profiles, loads
+
+
+def limit_utilisation(trajectory: Trajectory, params: Params, *, samples: int = 2000, thermal: bool = False,
+                      loop: Any = None) -> dict[str, Any]:
+    """The largest ratio of need to limit along ``trajectory`` (:func:`limit_profiles`), per kind and overall.
+
+    Returns:
+        ``{"per_motor": {kind: [5 ratios]} (drive kinds and rms_torque), "joint_velocity": [5],
+        "joint_acceleration": [5], "worst": float}``; ``worst`` is the largest of
+        :data:`INSTANT_KINDS` (and ``rms_torque`` with ``thermal``).
+    """
+    _, profiles, loads = limit_profiles(trajectory, params, samples=samples, loop=loop)
+    peaks = {kind: np.max(values, axis=0) for kind, values in profiles.items()}
     motors = utilisation(loads, params.drives.bank())
-    joint_v = np.max(np.abs(qd), axis=0) / np.asarray(params.velocity_limits)
-    joint_a = np.max(np.abs(qdd), axis=0) / np.asarray(params.drives.acceleration_limits)
-    kinds = [motors[k] for k in INSTANT_KINDS[:4]] + [joint_v, joint_a] + ([motors["rms_torque"]] if thermal else [])
-    return {"per_motor": {k: v.tolist() for k, v in motors.items()}, "joint_velocity": joint_v.tolist(),
-            "joint_acceleration": joint_a.tolist(), "worst": float(max(np.max(x) for x in kinds))}
+    kinds = [peaks[k] for k in INSTANT_KINDS] + ([motors["rms_torque"]] if thermal else [])
+    return {"per_motor": {k: v.tolist() for k, v in motors.items()},
+            "joint_velocity": peaks["joint_velocity"].tolist(),
+            "joint_acceleration": peaks["joint_acceleration"].tolist(),
+            "worst": float(max(np.max(x) for x in kinds))}
 
 
-def retime_machine(trajectory: Trajectory, params: Params, *, grid_points: int = 400, iterations: int = 4,
+def retime_machine(trajectory: Trajectory, params: Params, *, grid_points: int = 1000, iterations: int = 4,
                    thermal: bool = False, samples: int = 2000) -> tuple[RetimedTrajectory, dict[str, Any]]:
     """The fastest timing of ``trajectory``'s path within every joint and drive limit, and its utilisation.
 

@@ -1,0 +1,70 @@
+"""``hybrid5dof size``: what each drive must deliver along a trajectory, against its rating.
+
+Example::
+
+    hybrid5dof size --trajectory saddle --json
+    hybrid5dof size --trajectory saddle --retime --out out/size   # the retimed saddle
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from .._io import output_dir
+from ..errors import InvalidInput
+
+__all__ = ["register", "run"]
+
+
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    """Size the drives for ``args.trajectory`` (retimed first with ``--retime``); write the PNG to ``--out``."""
+    from ..machines.hybrid5dof.serial import load
+    from ..machines.hybrid5dof.sizing import plot_torque_speed, size
+    from .simulate import build_trajectory
+
+    if not args.dt > 0.0:
+        raise InvalidInput(f"--dt must be > 0 s, got {args.dt!r}")
+    params = load().params
+    assert params is not None
+    trajectory = build_trajectory(args.trajectory)
+    if args.retime:
+        from ..machines.hybrid5dof.retime import retime_machine
+
+        trajectory, _ = retime_machine(trajectory, params)
+    report, loads = size(trajectory, params, dt=args.dt)
+    if args.out is not None:
+        out = output_dir(args.out, "the output directory --out")
+        png = plot_torque_speed(loads, params, out / "torque_speed.png",
+                                title=f"{trajectory.name}: torque–speed needs against each drive")
+        report["files"] = [str(png)]
+    return report
+
+
+def _run(args: argparse.Namespace) -> int:
+    from ..machines.hybrid5dof.sizing import sizing_text
+
+    report = run(args)
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        print(sizing_text(report))
+        for f in report.get("files", []):
+            print(f"wrote {f}")
+    sys.stdout.flush()
+    return 0
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``size`` command."""
+    from .simulate import TRAJECTORIES
+
+    parser = subparsers.add_parser("size", help="drive sizing: peak/RMS loads, speeds, power, energy, utilisation")
+    parser.add_argument("--trajectory", choices=TRAJECTORIES, default="saddle")
+    parser.add_argument("--retime", action="store_true", help="size the time-optimally retimed trajectory")
+    parser.add_argument("--dt", type=float, default=0.01, help="sample step [s] (default 0.01)")
+    parser.add_argument("--out", default=None, help="directory for torque_speed.png (none by default)")
+    parser.add_argument("--json", action="store_true", help="print the report as JSON")
+    parser.set_defaults(func=_run)
