@@ -187,6 +187,8 @@ def test_distal_links_aligned_is_refused(bar):
     """θ = (180°, 0°): B1B2 = 0.7 m = 2 l_d, the distal links are collinear (no P above the line)."""
     with pytest.raises(SingularConfiguration, match=r"distal links are aligned .*\|B1B2\| = 0\.7 m"):
         bar.inverse_dynamics([math.pi, 0.0], [0, 0], [0, 0])
+    assert "distal links are aligned" in bar.machine.leaves_valid_region(np.array([math.pi, 0.0]))
+    assert bar.machine.leaves_valid_region(np.radians([120.0, 60.0])) is None
     short = load_five_bar(FiveBarParams(distal_length=0.3))  # 2 l_d = 0.6 m < |B1B2| there
     with pytest.raises(SingularConfiguration, match=r"loop cannot close \(\|B1B2\| = 0\.7 m, closes for .* < 0\.6 m"):
         short.forward_dynamics([math.pi, 0.0], [0, 0], [0, 0])

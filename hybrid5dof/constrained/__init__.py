@@ -32,6 +32,8 @@ __all__ = [
     "LoopClosure",
     "build_constrained_tree",
     "build_constraints",
+    "closure_drift",
+    "closure_jacobian",
     "closure_kinematics",
     "closure_residuals",
     "constraint_jacobian",

@@ -11,8 +11,8 @@ calls it on every configuration and never decides singularity itself.
 
 :class:`JacobianClosureMap` does all of this generically when the independent coordinates are
 tree joints: ``G`` and ``Ġ q̇`` from the exact world-frame closure Jacobian and drift
-(:func:`~hybrid5dof.constrained.closures.closure_kinematics`), ``q_tree`` by Newton's method on the
-closure residual. A machine overrides what it has in closed form.
+(:func:`~hybrid5dof.constrained.closures.closure_jacobian`, :func:`~.closures.closure_drift`),
+``q_tree`` by Newton's method on the closure residual. A machine overrides what it has in closed form.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from ..errors import ConvergenceError, ModelError
-from .closures import LoopClosure, closure_kinematics
+from .closures import LoopClosure, closure_drift, closure_jacobian
 
 __all__ = ["ClosureMap", "JacobianClosureMap"]
 
@@ -131,46 +131,46 @@ class JacobianClosureMap(ClosureMap):
             residual = self._residual(q_tree)
             if np.linalg.norm(residual) < self.tolerance:
                 return q_tree
-            jac, _ = closure_kinematics(self.model, self.data, self.closures, q_tree, np.zeros(self.model.nv))
+            jac = closure_jacobian(self.model, self.data, self.closures, q_tree)
             q_tree[dependent] -= np.linalg.lstsq(jac[:, dependent], residual, rcond=None)[0]
         raise ConvergenceError(
             f"the loop closures did not close at q={np.asarray(q).tolist()} (residual "
             f"{float(np.linalg.norm(self._residual(q_tree))):.3g} after {max_iterations} Newton steps)"
         )
 
-    def _map(self, q_tree: Array) -> Array:
-        """``G`` (nv×n) at a closed tree configuration: identity rows on the independent joints, ``−J_d⁺ J_i`` else."""
-        jac, _ = closure_kinematics(self.model, self.data, self.closures, q_tree, np.zeros(self.model.nv))
+    def _map(self, q_tree: Array) -> tuple[Array, Array]:
+        """``(G, J_d)`` at a closed tree configuration: ``G`` (nv×n) is the identity on the independent
+        joints and ``−J_d⁺ J_i`` on the dependent ones; ``J_d`` is the closure Jacobian's dependent columns."""
+        jac = closure_jacobian(self.model, self.data, self.closures, q_tree)
+        dependent = jac[:, list(self.dependent)]
         G = np.zeros((self.model.nv, self.n))
         G[list(self.independent), :] = np.eye(self.n)
         # consistent (possibly redundant, e.g. planar loops) equations: least squares is exact
-        G[list(self.dependent), :] = -np.linalg.lstsq(jac[:, list(self.dependent)], jac[:, list(self.independent)],
-                                                      rcond=None)[0]
-        return G
+        G[list(self.dependent), :] = -np.linalg.lstsq(dependent, jac[:, list(self.independent)], rcond=None)[0]
+        return G, dependent
 
-    def _bias(self, q_tree: Array, v_tree: Array) -> Array:
+    def _bias(self, q_tree: Array, v_tree: Array, dependent: Array) -> Array:
         """``Ġ q̇`` (nv,): zero on the independent joints, ``−J_d⁺ γ(q_tree, v_tree)`` on the dependent ones."""
-        jac, drift = closure_kinematics(self.model, self.data, self.closures, q_tree, v_tree)
+        drift = closure_drift(self.model, self.data, self.closures, q_tree, v_tree)
         bias = np.zeros(self.model.nv)
-        bias[list(self.dependent)] = -np.linalg.lstsq(jac[:, list(self.dependent)], drift, rcond=None)[0]
+        bias[list(self.dependent)] = -np.linalg.lstsq(dependent, drift, rcond=None)[0]
         return bias
 
     def velocity_map(self, q: Array) -> Array:
         """``G`` (nv×n) from the closure Jacobian: ``J_d v_d + J_i q̇ = 0``."""
-        return self._map(self.tree_configuration(q))
+        return self._map(self.tree_configuration(q))[0]
 
     def velocity_bias(self, q: Array, v: Array) -> Array:
         """``Ġ q̇`` (nv,) from the closure drift: ``J_d a_d + J_i q̈ + γ = 0``."""
-        q_tree = self.tree_configuration(q)
-        return self._bias(q_tree, self._map(q_tree) @ v)
+        return self.motion_and_map(q, v, np.zeros(self.n))[2]
 
     def tree_motion(self, q: Array, v: Array, a: Array) -> tuple[Array, Array, Array]:
         """``(q_tree, G q̇, G q̈ + Ġ q̇)`` with one configuration solve."""
         return self.motion_and_map(q, v, a)[:3]
 
     def motion_and_map(self, q: Array, v: Array, a: Array) -> tuple[Array, Array, Array, Array]:
-        """``(q_tree, v_tree, a_tree, G)`` with one configuration solve and two closure evaluations."""
+        """``(q_tree, v_tree, a_tree, G)`` with one configuration solve, one Jacobian and one drift evaluation."""
         q_tree = self.tree_configuration(q)
-        G = self._map(q_tree)
+        G, dependent = self._map(q_tree)
         v_tree = G @ v
-        return q_tree, v_tree, G @ a + self._bias(q_tree, v_tree), G
+        return q_tree, v_tree, G @ a + self._bias(q_tree, v_tree, dependent), G

@@ -30,6 +30,8 @@ __all__ = [
     "ClosureResidual",
     "LoopClosure",
     "build_constraints",
+    "closure_drift",
+    "closure_jacobian",
     "closure_kinematics",
     "closure_residuals",
     "constraint_jacobian",
@@ -127,28 +129,44 @@ def constraint_jacobian(
     return np.vstack(blocks)
 
 
-def closure_kinematics(
-    model: pin.Model, data: pin.Data, closures: tuple[LoopClosure, ...], q: Array, v: Array
-) -> tuple[Array, Array]:
-    """World-frame closure Jacobian ``J`` (m×nv) and drift ``γ`` (m,): the closures hold when ``J a + γ = 0``.
+def closure_jacobian(model: pin.Model, data: pin.Data, closures: tuple[LoopClosure, ...], q: Array) -> Array:
+    """World-frame closure Jacobian ``J`` (m×nv): the closures' velocity equations are ``J v = 0``.
 
     Rows per closure: the difference of the two frames' origin velocities (and, for ``"6d"``, angular
-    velocities) in the world frame; ``γ`` is the difference of their classical accelerations at
-    ``a = 0`` [m/s², rad/s²]. Exact (no finite differences) at any ``q`` where the loops are closed.
+    velocities), in the world frame.
     """
     pin.computeJointJacobians(model, data, q)
-    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
     pin.updateFramePlacements(model, data)
-    rows, drift = [], []
     frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    rows = []
     for closure in closures:
         id_a, id_b = closure.frame_ids(model)
         jac = pin.getFrameJacobian(model, data, id_a, frame) - pin.getFrameJacobian(model, data, id_b, frame)
+        rows.append(jac[: closure.size])
+    return np.vstack(rows)
+
+
+def closure_drift(model: pin.Model, data: pin.Data, closures: tuple[LoopClosure, ...], q: Array, v: Array) -> Array:
+    """Closure drift ``γ`` (m,): with :func:`closure_jacobian`, the closures hold when ``J a + γ = 0``.
+
+    The difference of the two frames' classical accelerations at ``a = 0`` [m/s², rad/s²], world frame.
+    """
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    drift = []
+    for closure in closures:
+        id_a, id_b = closure.frame_ids(model)
         acc_a = pin.getFrameClassicalAcceleration(model, data, id_a, frame)
         acc_b = pin.getFrameClassicalAcceleration(model, data, id_b, frame)
-        rows.append(jac[: closure.size])
         drift.append((acc_a.vector - acc_b.vector)[: closure.size])
-    return np.vstack(rows), np.concatenate(drift)
+    return np.concatenate(drift)
+
+
+def closure_kinematics(
+    model: pin.Model, data: pin.Data, closures: tuple[LoopClosure, ...], q: Array, v: Array
+) -> tuple[Array, Array]:
+    """``(J, γ)`` of :func:`closure_jacobian` and :func:`closure_drift`: exact at any closed ``q``."""
+    return closure_jacobian(model, data, closures, q), closure_drift(model, data, closures, q, v)
 
 
 def closure_residuals(model: pin.Model, data: pin.Data, closures: tuple[LoopClosure, ...], q: Array) -> ClosureResidual:
