@@ -274,3 +274,27 @@ def test_the_meshcat_view_draws_the_closed_tree(bar, tmp_path):
     placements = scene.placements(qs[1])
     np.testing.assert_allclose(placements["tool_frame"][[0, 2], 3], HAND_P(*np.radians([119.0, 61.0])).ravel(),
                                atol=1e-12)
+
+
+def test_tree_level_integration_keeps_the_loop_closed(bar):
+    """The plant's view: RK4 on tree_forward_dynamics (Baumgarte), τ = gravity hold + 0.5 N·m on θ1, 0.3 s."""
+    q = np.radians([120.0, 60.0])
+    q_tree, v_tree, _ = bar.tree_state(q, np.zeros(2), np.zeros(2))
+    tau = bar.gravity(q) + np.array([0.5, 0.0])
+    dt, worst = 1e-3, 0.0
+
+    def rate(x, y):
+        return y, bar.tree_forward_dynamics(x, y, tau)
+
+    for _ in range(300):
+        k1 = rate(q_tree, v_tree)
+        k2 = rate(q_tree + dt / 2 * k1[0], v_tree + dt / 2 * k1[1])
+        k3 = rate(q_tree + dt / 2 * k2[0], v_tree + dt / 2 * k2[1])
+        k4 = rate(q_tree + dt * k3[0], v_tree + dt * k3[1])
+        q_tree = q_tree + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        v_tree = v_tree + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        worst = max(worst, bar.closure_residual(q_tree).position[0])
+    assert worst < 1e-9
+    q_end, _ = bar.to_independent(q_tree, v_tree)
+    assert abs(q_end[0] - q[0]) > 0.01  # the extra torque really moved it
+    assert bar.joint_names == ["theta1", "theta2"]

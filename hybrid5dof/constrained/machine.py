@@ -79,6 +79,11 @@ class ClosedLoopMachine:
         return f"ClosedLoopMachine({self.name!r}, n={self.nv}, nv_tree={self.model.nv})"
 
     @property
+    def joint_names(self) -> list[str]:
+        """Names of the independent coordinates (a list, like :attr:`hybrid5dof.Robot.joint_names`)."""
+        return list(self.closure_map.names)
+
+    @property
     def tree(self) -> ConstrainedTree:
         """The constrained tree (model, closures, tree-level solvers)."""
         return self._tree
