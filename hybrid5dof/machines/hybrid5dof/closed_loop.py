@@ -298,7 +298,7 @@ class ClosedLoopRobot:
         The inverse of :meth:`inverse_dynamics` (the same coordinates, the serial joint friction of
         ``params`` included): the reduced dynamics ``M q̈ + h = Gᵀ B efforts`` with
         ``M = Gᵀ M_tree G`` of the generic core. Exact up to the singularity (|φ2| < 89.9°; measured
-        relative error of FD ∘ ID ≤ 2e-13 at 89.5°).
+        relative error of FD ∘ ID ≤ 2e-13 at 89.5° with the reference masses, ≤ 4e-12 with massless legs).
 
         Args:
             q: ``[φ1..φ5]`` (5,) [m, rad, m, rad, rad]; v: its rates (5,).
