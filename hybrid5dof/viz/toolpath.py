@@ -6,7 +6,9 @@ robot's tool z axis pointing into the workpiece) at evenly spaced samples of the
 
 from __future__ import annotations
 
+import inspect
 import os
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -75,4 +77,8 @@ def export_toolpath_html(history: Any, path: str | os.PathLike[str], trajectory:
     def decorate(scene: RobotScene) -> None:
         draw_tool_axes(scene, points, axes, length=length, count=count)
 
+    if "decorate" not in inspect.signature(export_html).parameters:  # an export_html without the hook
+        warnings.warn("hybrid5dof.viz.export_html has no decorate= hook here: the page is written without the "
+                      "tool axes", RuntimeWarning, stacklevel=2)
+        return export_html(history, path, robot=robot)
     return export_html(history, path, robot=robot, decorate=decorate)
