@@ -1,25 +1,18 @@
 """The whole machine with its parallel pair closed: :class:`ClosedLoopRobot`, :func:`load_closed_loop`.
 
-The tree of ``hybrid5dof.robot.build_full_model`` (11 joints, order
-:data:`~hybrid5dof.loop_kinematics.TREE_JOINTS`) plus two CONTACT_6D closures between the
-marker frames ``loop_i_nut_side`` and ``loop_i_rod_side``. The motors drive
-``u = [X1, X2, φ3, φ4, φ5]``; their efforts are ``[F1, F2, τ3, τ4, τ5]`` (N, N, N, N·m, N·m).
+The machine is data for the generic core :mod:`hybrid5dof.constrained` (:attr:`ClosedLoopRobot.core`):
+the 11-joint tree (order :data:`~.loop_kinematics.TREE_JOINTS`), two CONTACT_6D closures between the
+markers ``loop_i_nut_side`` / ``loop_i_rod_side``, the motors' joints ``u = [X1, X2, φ3, φ4, φ5]``
+(efforts ``[F1, F2, τ3, τ4, τ5]``, N, N, N, N·m, N·m) and the independent coordinates φ1..φ5
+(:class:`~.loop_kinematics.HybridClosureMap`, closed form).
 
-It is data for the generic core :mod:`hybrid5dof.constrained` (:attr:`ClosedLoopRobot.core`, a
-:class:`~hybrid5dof.constrained.ClosedLoopMachine`): the tree, the closures, the actuated joints
-and the independent coordinates φ1..φ5 (:class:`~.loop_kinematics.HybridClosureMap`, closed form).
-
-* :meth:`ClosedLoopRobot.forward_dynamics` ``(q, q̇, efforts) → q̈`` and
-  :meth:`~ClosedLoopRobot.inverse_dynamics` ``(q, q̇, q̈) → efforts`` take the same serial
-  coordinates (5,) and invert each other (friction included).
-* :meth:`~ClosedLoopRobot.tree_forward_dynamics`: the tree-level constrained solve a plant
-  integrates (Pinocchio's ``constraintDynamics`` with Baumgarte stabilisation, 11-vectors; see
-  :mod:`hybrid5dof.constrained.regularisation` for the massless bodies). It refuses
-  ``|φ2| >`` :data:`TREE_FD_MAX_PHI2`, beyond which its accuracy bound does not hold.
-* Inverse dynamics: RNEA on the tree at the loop-consistent motion, projected on the loop's
-  velocity map, ``efforts = Sᵀ τ_tree`` (virtual work; the passive joints carry no effort).
-* :meth:`ClosedLoopRobot.serial_model`: the same dynamics in the serial coordinates, with
-  the ``Robot``-like surface controllers use (M, C, g, h, inverse and forward dynamics).
+* :meth:`~ClosedLoopRobot.forward_dynamics` ``(q, q̇, efforts) → q̈`` and :meth:`~ClosedLoopRobot.inverse_dynamics`
+  ``(q, q̇, q̈) → efforts`` (RNEA on the tree projected by virtual work, ``efforts = Sᵀ τ_tree``) take
+  the same serial coordinates (5,) and invert each other (friction included).
+* :meth:`~ClosedLoopRobot.tree_forward_dynamics`: the tree-level constrained solve a plant integrates
+  (Pinocchio's ``constraintDynamics``, Baumgarte-stabilised, 11-vectors), refused beyond its |φ2|
+  accuracy bound (:data:`TREE_FD_MAX_PHI2`).
+* :meth:`~ClosedLoopRobot.serial_model`: the ``Robot``-like surface controllers use (M, C, g, h, ID, FD).
 
 >>> loop = load_closed_loop()
 >>> loop.inverse_dynamics([0.5, 0.1, 0.6, 0, 0], [0] * 5, [0] * 5).shape
@@ -31,7 +24,6 @@ array([1., 1., 1., 1., 1.])
 
 from __future__ import annotations
 
-import math
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -41,15 +33,26 @@ from numpy.typing import NDArray
 from ..._checks import as_finite_float, as_vector
 from ...constrained import ClosedLoopMachine, ClosureResidual, ConstrainedTree
 from ...dynamics import JointFriction, fast_triple, fast_vector
-from ...errors import InvalidInput, JointLimitViolation, SingularConfiguration
+from ...errors import InvalidInput, JointLimitViolation
 from . import loop_kinematics as lk
-from .loop_dynamics import build_loop_model, constraint_jacobian, selection_matrix
+from .loop_dynamics import (
+    TREE_FD_MAX_PHI2,
+    TREE_FD_MAX_PHI2_MASSLESS_LEGS,
+    TREE_FD_RELATIVE_ACCURACY,
+    ConstraintForces,
+    build_loop_model,
+    check_tree_fd_bound,
+    constraint_jacobian,
+    selection_matrix,
+    tree_fd_bound,
+)
 from .loop_serial import SerialLoopDynamics, check_serial_mass_matrix
 from .parallel import screw_forces
 from .params import REFERENCE, Params
 
 __all__ = [
     "TREE_FD_MAX_PHI2",
+    "TREE_FD_MAX_PHI2_MASSLESS_LEGS",
     "TREE_FD_RELATIVE_ACCURACY",
     "ClosedLoopRobot",
     "ClosureResidual",
@@ -62,30 +65,6 @@ Array = NDArray[np.float64]
 _TREE_SHAPE, _SERIAL_SHAPE, _EFFORT_SHAPE = (11,), (5,), (5,)
 _ACTUATED = list(lk.ACTUATED_INDEX)
 _X1, _X2 = lk.TREE_JOINTS.index("X1"), lk.TREE_JOINTS.index("X2")
-
-#: Largest |φ2| [rad] (85°) where the tree-level forward dynamics keeps its accuracy bound
-#: (:data:`TREE_FD_RELATIVE_ACCURACY`) with the legs' masses; beyond it the constrained solve
-#: degrades fast (measured 4e-7 at 86°, 7e-3 at 88°, ~1 at 89°).
-TREE_FD_MAX_PHI2 = math.radians(85.0)
-#: The same with massless legs (``nut_block_mass = 0``, ε = 1e-3 on the actuated nuts): 75°
-#: (measured 5e-9 at 75°, 2e-6 at 80°, 7e-2 at 85°).
-TREE_FD_MAX_PHI2_MASSLESS_LEGS = math.radians(75.0)
-#: Relative accuracy of the tree-level forward dynamics inside its |φ2| bound (measured ≤ 7e-9).
-TREE_FD_RELATIVE_ACCURACY = 1e-8
-
-
-class ConstraintForces(NamedTuple):
-    """Loop-closure wrenches of an inverse-dynamics solution.
-
-    Attributes:
-        wrenches: λ (12,) = [force (3) N, moment (3) N·m] of leg 1 then leg 2, LOCAL frame of
-            the nut-side marker; ``M a + h = B·efforts + Jcᵀ λ``.
-        residual: ‖Jcᵀ λ − (τ_tree − B·efforts)‖ [N, N·m]; ~0 when the motion is loop-consistent.
-    """
-
-    wrenches: Array
-    residual: float
-
 
 class LoopState(NamedTuple):
     """A loop-consistent state from the actuator motion (every tree joint's value and rates).
@@ -135,15 +114,10 @@ class ClosedLoopRobot:
             loop, lk.HybridClosureMap(params), lk.ACTUATED_INDEX, name="hybrid5dof",
             friction=JointFriction.from_params(params),
         )
-        massless_legs = bool(loop.regularisation[_X1] or loop.regularisation[_X2])
-        self.tree_fd_max_phi2 = TREE_FD_MAX_PHI2_MASSLESS_LEGS if massless_legs else TREE_FD_MAX_PHI2
+        self.tree_fd_max_phi2 = tree_fd_bound(loop)
         self.params = params
-        self.model = loop.model
-        self.data = loop.data
-        self.closures = loop.closures
-        self.constraint_models = loop.constraint_models
-        self.constraint_datas = loop.constraint_datas
-        self.prox = loop.prox
+        self.model, self.data, self.closures, self.prox = loop.model, loop.data, loop.closures, loop.prox
+        self.constraint_models, self.constraint_datas = loop.constraint_models, loop.constraint_datas
         self.B = selection_matrix()
         self._serial_model: SerialLoopDynamics | None = None
 
@@ -227,9 +201,7 @@ class ClosedLoopRobot:
 
     def to_serial(self, q_tree: Any, v_tree: Any) -> tuple[Array, Array]:
         """``(q, v)`` (5,) each of the equivalent serial chain: the φ1..φ5 joints of the tree."""
-        q = as_vector(q_tree, 11, "q_tree")
-        v = as_vector(v_tree, 11, "v_tree")
-        return q[6:].copy(), v[6:].copy()
+        return as_vector(q_tree, 11, "q_tree")[6:].copy(), as_vector(v_tree, 11, "v_tree")[6:].copy()
 
     def constraint_jacobian(self, q_tree: Any) -> Array:
         """Stacked closure Jacobian ``Jc`` (12×11), LOCAL frames of the nut-side markers."""
@@ -238,15 +210,7 @@ class ClosedLoopRobot:
     # -- dynamics ------------------------------------------------------------------------
     def _check_tree_fd(self, q_tree: Any, check_limits: bool) -> Array:
         q = self._check_tree(q_tree, check_limits)
-        phi2, bound = float(q[7]), self.tree_fd_max_phi2
-        if not abs(phi2) <= bound:
-            raise SingularConfiguration(
-                f"phi2 = {phi2!r} rad ({math.degrees(phi2):.4g}°) is beyond the accuracy bound of the tree-level "
-                f"forward dynamics, |phi2| ≤ {bound:.6g} rad ({math.degrees(bound):.4g}°), "
-                f"inside which its relative error is ≤ {TREE_FD_RELATIVE_ACCURACY:g} (near the 90° singularity the "
-                "constrained solve degrades); forward_dynamics(q, v, efforts) in serial coordinates stays exact "
-                "up to 89.9°"
-            )
+        check_tree_fd_bound(float(q[7]), self.tree_fd_max_phi2)
         return q
 
     def constrained_dynamics(
@@ -268,11 +232,8 @@ class ClosedLoopRobot:
             SimulationDiverged: the constrained solver returned a non-finite acceleration
                 (the message names the state).
         """
-        q = self._check_tree_fd(q_tree, check_limits)
-        v = fast_vector(v_tree, _TREE_SHAPE, "v_tree")
-        tau = np.zeros(11)
-        tau[_ACTUATED] = fast_vector(efforts, _EFFORT_SHAPE, "efforts")  # B · efforts without the matmul
-        return self._loop.forward_dynamics(q, v, tau)
+        a = self.tree_forward_dynamics(q_tree, v_tree, efforts, check_limits=check_limits)
+        return a, np.array(self._loop.fd_data.lambda_c)
 
     def tree_forward_dynamics(self, q_tree: Any, v_tree: Any, efforts: Any, *, check_limits: bool = True) -> Array:
         """Constrained tree accelerations ``a_tree`` (11,) for actuator efforts (5,): what a plant integrates.
@@ -289,7 +250,7 @@ class ClosedLoopRobot:
         q = self._check_tree_fd(q_tree, check_limits)
         v = fast_vector(v_tree, _TREE_SHAPE, "v_tree")
         tau = np.zeros(11)
-        tau[_ACTUATED] = fast_vector(efforts, _EFFORT_SHAPE, "efforts")
+        tau[_ACTUATED] = fast_vector(efforts, _EFFORT_SHAPE, "efforts")  # B · efforts without the matmul
         return self._loop.accelerations(q, v, tau)
 
     def forward_dynamics(self, q: Any, v: Any, efforts: Any, *, check_limits: bool = True) -> Array:
@@ -375,10 +336,7 @@ class ClosedLoopRobot:
 
     # -- energy --------------------------------------------------------------------------
     def kinetic_energy(self, q_tree: Any, v_tree: Any) -> float:
-        """Kinetic energy of the tree state (J) (``pin.computeKineticEnergy``; armature not included).
-
-        Tree coordinates (11,) each; ``core.kinetic_energy(q, v)`` is the same in φ1..φ5 (armature included).
-        """
+        """Kinetic energy [J] of a tree state (11,) each, armature excluded (``core.kinetic_energy``: in φ1..φ5)."""
         q = as_vector(q_tree, 11, "q_tree")
         return float(pin.computeKineticEnergy(self.model, self.data, q, as_vector(v_tree, 11, "v_tree")))
 

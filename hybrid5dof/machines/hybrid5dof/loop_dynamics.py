@@ -14,6 +14,9 @@ refinements); see :mod:`hybrid5dof.constrained.regularisation`.
 
 from __future__ import annotations
 
+import math
+from typing import NamedTuple
+
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
@@ -26,23 +29,29 @@ from ...constrained.regularisation import (
     massless_joints,
 )
 from ...constrained.regularisation import regularisation as generic_regularisation
-from ...errors import ModelError
+from ...errors import ModelError, SingularConfiguration
+from .full_model import build_full_model
 from .loop_kinematics import ACTUATED_INDEX, TREE_JOINTS
 from .params import Params
-from .serial import build_full_model
 
 __all__ = [
     "ACTUATED_MASSLESS_REGULARISATION",
     "LOOP_CLOSURES",
     "LOOP_FRAMES",
     "MASSLESS_REGULARISATION",
+    "TREE_FD_MAX_PHI2",
+    "TREE_FD_MAX_PHI2_MASSLESS_LEGS",
+    "TREE_FD_RELATIVE_ACCURACY",
+    "ConstraintForces",
     "LoopModel",
     "build_loop_model",
+    "check_tree_fd_bound",
     "constraint_jacobian",
     "default_refinements",
     "massless_joints",
     "regularisation",
     "selection_matrix",
+    "tree_fd_bound",
 ]
 
 Array = NDArray[np.float64]
@@ -55,6 +64,47 @@ LOOP_CLOSURES = tuple(LoopClosure(f"loop_{leg}", a, b, "6d") for leg, (a, b) in 
 LoopModel = ConstrainedTree
 #: A loop-consistent tree configuration where the regularised M is checked.
 _PROBE = np.array([0.5, -0.3, 0.21, 0.7, -0.3, 0.21, 0.6, 0.3, 0.5, 0.4, -0.2])
+
+#: Largest |φ2| [rad] (85°) where the tree-level forward dynamics keeps its accuracy bound
+#: (:data:`TREE_FD_RELATIVE_ACCURACY`) with the legs' masses; beyond it the constrained solve
+#: degrades fast (measured 4e-7 at 86°, 7e-3 at 88°, ~1 at 89°).
+TREE_FD_MAX_PHI2 = math.radians(85.0)
+#: The same with massless legs (``nut_block_mass = 0``, ε = 1e-3 on the actuated nuts): 75°
+#: (measured 5e-9 at 75°, 2e-6 at 80°, 7e-2 at 85°).
+TREE_FD_MAX_PHI2_MASSLESS_LEGS = math.radians(75.0)
+#: Relative accuracy of the tree-level forward dynamics inside its |φ2| bound (measured ≤ 7e-9).
+TREE_FD_RELATIVE_ACCURACY = 1e-8
+
+
+class ConstraintForces(NamedTuple):
+    """Loop-closure wrenches of an inverse-dynamics solution.
+
+    Attributes:
+        wrenches: λ (12,) = [force (3) N, moment (3) N·m] of leg 1 then leg 2, LOCAL frame of
+            the nut-side marker; ``M a + h = B·efforts + Jcᵀ λ``.
+        residual: ‖Jcᵀ λ − (τ_tree − B·efforts)‖ [N, N·m]; ~0 when the motion is loop-consistent.
+    """
+
+    wrenches: Array
+    residual: float
+
+
+def tree_fd_bound(tree: ConstrainedTree) -> float:
+    """The |φ2| bound [rad] of the tree-level forward dynamics of ``tree`` (75° with massless legs, else 85°)."""
+    massless_legs = bool(tree.regularisation[TREE_JOINTS.index("X1")] or tree.regularisation[TREE_JOINTS.index("X2")])
+    return TREE_FD_MAX_PHI2_MASSLESS_LEGS if massless_legs else TREE_FD_MAX_PHI2
+
+
+def check_tree_fd_bound(phi2: float, bound: float) -> None:
+    """Raise :class:`SingularConfiguration` naming ``phi2`` and ``bound`` [rad] if ``|phi2| > bound``."""
+    if not abs(phi2) <= bound:
+        raise SingularConfiguration(
+            f"phi2 = {phi2!r} rad ({math.degrees(phi2):.4g}°) is beyond the accuracy bound of the tree-level "
+            f"forward dynamics, |phi2| ≤ {bound:.6g} rad ({math.degrees(bound):.4g}°), "
+            f"inside which its relative error is ≤ {TREE_FD_RELATIVE_ACCURACY:g} (near the 90° singularity the "
+            "constrained solve degrades); forward_dynamics(q, v, efforts) in serial coordinates stays exact "
+            "up to 89.9°"
+        )
 
 
 def selection_matrix() -> Array:
