@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from ..._checks import as_finite_float
-from ...errors import InvalidInput
+from ...errors import InvalidInput, SimulationDiverged
 from ...studies import point_seed, run_study
 from ...studies.executors import error_message
 from .params import REFERENCE, Params
@@ -38,6 +38,8 @@ TRAJECTORIES = ("saddle", "lissajous")
 #: Controllers built without the registry (``hybrid5dof.control.registry``, when present, decides).
 CONTROLLERS = ("computed-torque", "pd-gravity", "sliding-mode", "joint-pid")
 _DEFAULT_DT, _STIFF_DT = 1e-3, 1e-4
+#: Plants per ``simulate_batch`` call when it must return Histories (12 s at 1 kHz: ≈ 6 MB per plant).
+_HISTORY_BATCH = 8
 #: Configurations per second of path at which the manipulability is evaluated (20 Hz: the saddle's
 #: features last seconds; every sample would cost more than the simulation).
 _MANIPULABILITY_RATE = 20.0
@@ -150,44 +152,72 @@ def _metrics(summary: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def _result_columns(result: Any) -> dict[str, Any]:
+def _batch_columns(result: Any) -> dict[str, Any]:
+    """A row's simulation columns from one ``simulate_batch`` result.
+
+    Accepted: a History (``.summary()``), a summary dict, or a result with ``.diverged`` (a message or
+    ``None``) and ``.history``; a divergence reads as :func:`hybrid5dof.simulate`'s would.
+    """
     if isinstance(result, BaseException):
         return {"error": error_message(result)}
-    return _metrics(result if isinstance(result, dict) else result.summary())
+    diverged = getattr(result, "diverged", None)
+    if diverged:
+        return {"error": error_message(SimulationDiverged(str(diverged)))}
+    if isinstance(result, dict):
+        return _metrics(result)
+    if hasattr(result, "summary"):
+        return _metrics(result.summary())
+    history = getattr(result, "history", None)
+    if history is None:
+        raise InvalidInput(f"simulate_batch gave no tool error (no History) in {type(result).__name__}")
+    return _metrics(history.summary())
+
+
+def _batched(batch: Any, robot: Any, path: Any, controller: Any, dt: float, plants: list[Params],
+             options: dict[str, Any]) -> list[dict[str, Any]] | None:
+    """Columns per plant from ``simulate_batch``, or ``None`` when it cannot run this group."""
+    accepted = inspect.signature(batch).parameters
+    if not all(name in accepted or not value for name, value in options.items()):
+        return None
+    kwargs = {name: value for name, value in options.items() if name in accepted}
+    size = len(plants)
+    if "histories" in accepted:  # the tool error needs the run's History (~0.5 kB per sample and plant)
+        kwargs["histories"], size = True, _HISTORY_BATCH
+    try:
+        results = [r for i in range(0, len(plants), size)
+                   for r in batch(robot, path, controller, dt=dt, plants=plants[i:i + size], **kwargs)]
+        if len(results) != len(plants):
+            return None
+        return [_batch_columns(result) for result in results]
+    except Exception:  # the per-point path tells which plant fails, and why
+        return None
 
 
 def _simulate_group(robot: Any, path: Any, controller: Any, dt: float, plants: list[Params],
                     context: dict[str, Any]) -> list[dict[str, Any]]:
-    """Columns per plant: through ``hybrid5dof.simulate_batch`` when it exists, else one ``simulate`` each."""
+    """Columns per plant: through ``hybrid5dof.simulate_batch`` when it exists, else one ``simulate`` each.
+
+    ``plants`` are the perturbed machines without the controller's actuator model: ``simulate_batch``
+    adds it (the joint PID's rotors) itself; the per-point path adds it here.
+    """
     import hybrid5dof
 
     options = {"duration": context["duration"], "closed_loop": context["closed_loop"]}
     batch = getattr(hybrid5dof, "simulate_batch", None)
     if batch is not None:
-        accepted = inspect.signature(batch).parameters
-        if all(name in accepted or not value for name, value in options.items()):
-            kwargs = {name: value for name, value in options.items() if name in accepted}
-            try:
-                results = list(batch(robot, path, controller, dt=dt, plants=plants, **kwargs))
-            except Exception:  # the per-point path below tells which plant fails, and why
-                results = []
-            if len(results) == len(plants):
-                return [_columns_or_error(result) for result in results]
+        rows = _batched(batch, robot, path, controller, dt, plants, options)
+        if rows is not None:
+            return rows
+    with_rotors = getattr(controller, "plant_params", None)
     rows = []
     for plant in plants:
         try:
-            history = hybrid5dof.simulate(robot, path, controller, dt, plant=_plant_robot(robot, plant), **options)
+            model = _plant_robot(robot, with_rotors(plant) if with_rotors else plant)
+            history = hybrid5dof.simulate(robot, path, controller, dt, plant=model, **options)
             rows.append(_metrics(history.summary()))
         except Exception as exc:  # diverged, refused plant…: this point's error
             rows.append({"error": error_message(exc)})
     return rows
-
-
-def _columns_or_error(result: Any) -> dict[str, Any]:
-    try:
-        return _result_columns(result)
-    except Exception as exc:
-        return {"error": error_message(exc)}
 
 
 def _plant_robot(robot: Any, plant: Params) -> Any:
@@ -201,6 +231,8 @@ def evaluate_chunk(points: list[dict[str, Any]], context: dict[str, Any]) -> lis
     the compiled backend provides it). A point that fails (bad parameters, infeasible path, divergence)
     gets its ``error`` and whatever columns were computed before the failure.
     """
+    for module in context.get("imports", ()):  # the controllers' registering modules
+        importlib.import_module(module)
     rows: list[dict[str, Any] | None] = [None] * len(points)
     groups: dict[tuple[Any, ...], list[tuple[int, Params, dict[str, Any]]]] = defaultdict(list)
     check_dt = context["dt"] or _DEFAULT_DT
@@ -226,9 +258,7 @@ def evaluate_chunk(points: list[dict[str, Any]], context: dict[str, Any]) -> lis
             robot, path = _robot(design), _trajectory(context["trajectory"], design)
             controller = _controller(name, robot, path, dict(gains))
             dt = _step(context["dt"], controller)
-            with_rotors = getattr(controller, "plant_params", None)
-            plants = [with_rotors(p) if with_rotors else p for _, p, _ in members]
-            results = _simulate_group(robot, path, controller, dt, plants, context)
+            results = _simulate_group(robot, path, controller, dt, [p for _, p, _ in members], context)
         except Exception as exc:
             results = [{"error": error_message(exc)}] * len(members)
         for (i, _, extra), result in zip(members, results, strict=True):
@@ -254,6 +284,9 @@ def _context(study: str, params: Params | None, controllers: Any, trajectory: st
     if not isinstance(p, Params):
         raise InvalidInput(f"params must be a hybrid5dof.Params, got {type(p).__name__}")
     names = _names(controllers, "controllers", controller_choices())
+    registry = _registry()
+    # a controller registered by a plug-in module exists in a worker only once that module is imported there
+    imports = sorted({registry.controller_entry(n).factory.__module__ for n in names}) if registry else []
     _names(trajectory, "trajectory", TRAJECTORIES)
     for name, value in (("duration", duration), ("dt", dt)):
         if value is not None and not as_finite_float(value, name) > 0.0:
@@ -263,7 +296,8 @@ def _context(study: str, params: Params | None, controllers: Any, trajectory: st
     if unknown:
         raise InvalidInput(f"unknown gains {unknown}; choices: {list(GAIN_NAMES)}")
     return names, {"study": study, "params": p, "trajectory": trajectory, "duration": duration, "dt": dt,
-                   "closed_loop": bool(closed_loop), "gains": {k: float(v) for k, v in sorted(gains.items())}}
+                   "closed_loop": bool(closed_loop), "gains": {k: float(v) for k, v in sorted(gains.items())},
+                   "imports": imports}
 
 
 def _plant_errors(context: dict[str, Any], mass_error: float, com_error: float, friction_error: float,
