@@ -171,7 +171,7 @@ class _SourcePath:
 def _toppra_constraint(a: Array, b: Array, c: Array, lower: Array, upper: Array, sd_max: Array) -> Any:
     import toppra.constraint as tc
 
-    class _Fixed(tc.LinearConstraint):  # type: ignore[misc]
+    class _Fixed(tc.LinearConstraint):
         def __init__(self) -> None:
             super().__init__()
             self.identical = True

@@ -251,3 +251,25 @@ def test_commanded_voltage_never_exceeds_the_limit(target, omega, current, integ
                                           np.array([integral]))
     assert abs(volts[0]) <= 320.0
     assert volts[0] == unclipped[0] or abs(volts[0]) == 320.0
+
+
+# -- the cascade on the whole machine ---------------------------------------------------------------
+def test_sampled_cascade_holds_its_commands_between_control_instants():
+    """control_period = 2·dt: the logged drive signals change only at the control instants (zero-order hold)."""
+    from hybrid5dof import trajectory
+    from hybrid5dof.machines.hybrid5dof.drive_control import actuator_pid, drive_plant, record_drives
+    from hybrid5dof.simulation import simulate
+
+    plant = drive_plant(REFERENCE)
+    saddle = trajectory.saddle()
+    controller = actuator_pid(plant, saddle.joint(0.0).q)
+    history = simulate(plant, saddle, controller, 5e-4, duration=0.1, closed_loop=True, control_period=1e-3)
+    report = record_drives(history, controller)
+    volts = history.channel("drive_voltage")
+    assert np.array_equal(volts[1::2], volts[0:-1:2])  # held over each period
+    assert not np.array_equal(volts[2::2], volts[0:-2:2])
+    for motor in report:
+        assert motor["peak_voltage_V"] <= motor["voltage_limit_V"]
+        assert motor["peak_current_cmd_A"] <= motor["current_limit_A"]
+    tau = history.tau
+    assert np.array_equal(tau[1::2], tau[0:-1:2])

@@ -153,6 +153,11 @@ def test_a_ram_motor_too_weak_to_hold_gravity_makes_the_saddle_infeasible(saddle
         retime_machine(saddle, params, grid_points=100, samples=200)
 
 
+def test_a_path_outside_the_joint_ranges_cannot_be_retimed():
+    with pytest.raises(InfeasibleTrajectory, match="joint 2"):
+        retime_machine(trajectory.lissajous(), REFERENCE, grid_points=100, samples=200)
+
+
 def test_bad_retime_arguments_are_refused(saddle):
     with pytest.raises(InvalidInput, match="velocity_limits"):
         retime(saddle, velocity_limits=[1.0] * 4, acceleration_limits=[1.0] * 5)

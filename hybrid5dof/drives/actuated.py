@@ -88,8 +88,8 @@ class DriveLog:
             position = (np.asarray(self.times) - times[0]) / dt
             index = np.rint(position).astype(int)
             on_sample = (np.abs(position - index) < 1e-6) & (index >= 0) & (index < times.size)
-            for k in np.flatnonzero(on_sample):  # in call order: the last call at a sample wins
-                table[index[k]] = self.rows[k]
+            for call in np.flatnonzero(on_sample):  # in call order: the last call at a sample wins
+                table[index[call]] = self.rows[call]
         for k in range(1, times.size):  # zero-order hold of a sampled controller
             missing = np.isnan(table[k])
             table[k][missing] = table[k - 1][missing]

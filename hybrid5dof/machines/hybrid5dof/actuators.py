@@ -48,7 +48,7 @@ class HybridActuators:
             on first use with :func:`drive_plant_params`).
     """
 
-    names = ACTUATOR_NAMES
+    names: tuple[str, ...] = ACTUATOR_NAMES
 
     def __init__(self, params: Params) -> None:
         self.params = params

@@ -17,11 +17,13 @@ coefficients) and slowed down uniformly until every ratio is ≤ 1.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ...errors import InfeasibleTrajectory
 from ...retime import RetimedTrajectory, retime, uniformly_slowed
 from ...trajectory.base import Trajectory
 from .actuators import HybridActuators, actuator_loads, drive_plant_params, utilisation
@@ -129,19 +131,39 @@ def limit_utilisation(trajectory: Trajectory, params: Params, *, samples: int = 
             "worst": float(max(np.max(x) for x in kinds))}
 
 
+def _check_positions(trajectory: Trajectory, params: Params, samples: int) -> None:
+    """Raise :class:`InfeasibleTrajectory` if the path itself leaves a joint range: no timing can fix that."""
+    times = np.linspace(0.0, trajectory.duration, samples + 1)
+    q = np.atleast_2d(trajectory.joint(times).q)
+    lower, upper = params.lower, params.upper
+    over = np.maximum(q - upper, lower - q)
+    worst = np.unravel_index(int(np.argmax(over)), over.shape)
+    if over[worst] > 1e-9:
+        k, j = int(worst[0]), int(worst[1])
+        raise InfeasibleTrajectory(
+            f"the path of {trajectory.name!r} leaves the range of joint {j + 1} (q = {q[k, j]:.6g} at t = "
+            f"{times[k]:.4g} s, limits [{lower[j]:.6g}, {upper[j]:.6g}]): retiming keeps the path, it cannot fix that"
+        )
+
+
 def retime_machine(trajectory: Trajectory, params: Params, *, grid_points: int = 1000, iterations: int = 4,
-                   thermal: bool = False, samples: int = 2000) -> tuple[RetimedTrajectory, dict[str, Any]]:
+                   thermal: bool = False, samples: int = 2000,
+                   quantum: float | None = 1e-3) -> tuple[RetimedTrajectory, dict[str, Any]]:
     """The fastest timing of ``trajectory``'s path within every joint and drive limit, and its utilisation.
+
+    ``quantum`` [s]: the duration is rounded up to a multiple of it (a slow-down by < quantum/duration),
+    so that the simulator's default steps divide it; ``None`` keeps the exact optimum.
 
     Returns:
         ``(retimed, utilisation)``: the retimed trajectory (after the uniform slow-down that makes
         the dense check pass) and :func:`limit_utilisation` of it plus ``"slowdown"`` (≥ 1).
 
     Raises:
-        InfeasibleTrajectory: no timing meets the limits.
+        InfeasibleTrajectory: the path leaves a joint range, or no timing meets the limits.
     """
     from .closed_loop import load_closed_loop
 
+    _check_positions(trajectory, params, samples)
     constraint = DriveConstraint(params, thermal=thermal)
     retimed = retime(trajectory, velocity_limits=params.velocity_limits,
                      acceleration_limits=params.drives.acceleration_limits, constraints=[constraint],
@@ -156,6 +178,9 @@ def retime_machine(trajectory: Trajectory, params: Params, *, grid_points: int =
         candidate = uniformly_slowed(retimed, factor)
         assert isinstance(candidate, RetimedTrajectory)
         report = limit_utilisation(candidate, params, samples=samples, thermal=thermal, loop=loop)
+    if quantum is not None and quantum > 0.0:
+        exact = retimed.duration * factor
+        factor *= math.ceil(exact / quantum - 1e-9) * quantum / exact
     final = uniformly_slowed(retimed, factor) if factor > 1.0 else retimed
     assert isinstance(final, RetimedTrajectory)
     report["slowdown"] = factor
