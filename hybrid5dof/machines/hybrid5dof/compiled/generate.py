@@ -90,10 +90,16 @@ def generate_source() -> str:
         ("rnea", "Serial τ = M(q) a + h(q, v) (5,) into out.", ["q", "v", "a", "p", "out"], rnea, vec,
          {"q": q, "v": dq, "a": ddq, "p": p}),
         ("gravity", "Serial g(q) (5,) into out.", ["q", "p", "out"], gravity, vec, {"q": q, "p": p}),
+        ("mass_bias", "Serial M(q) into M and h(q, v) into h (shared subexpressions).", ["q", "v", "p", "M", "h"],
+         _matrix(model.M, "M")[0] + bias, _matrix(model.M, "M")[1] + [f"h[{i}]" for i in range(5)],
+         {"q": q, "v": dq, "p": p}),
         ("loop_mass_matrix", "Closed-loop machine's M(q) in φ (5×5) into out.", ["q", "p", "out"], lm_exprs,
          lm_targets, {"q": q, "p": p}),
         ("loop_bias", "Closed-loop machine's h(q, v) in φ (5,) into out.", ["q", "v", "p", "out"], loop_bias, vec,
          {"q": q, "v": dq, "p": p}),
+        ("loop_mass_bias", "Closed-loop M(q) into M and h(q, v) into h (shared subexpressions).",
+         ["q", "v", "p", "M", "h"], _matrix(model.M + extra_m, "M")[0] + loop_bias,
+         _matrix(model.M + extra_m, "M")[1] + [f"h[{i}]" for i in range(5)], {"q": q, "v": dq, "p": p}),
     ]
     names = ", ".join(f'"{f[0]}"' for f in functions)
     parts = [_HEADER.format(names=names)]

@@ -34,6 +34,8 @@ rnea = _jit(gen.rnea)
 gravity = _jit(gen.gravity)
 loop_mass_matrix = _jit(gen.loop_mass_matrix)
 loop_bias = _jit(gen.loop_bias)
+mass_bias = _jit(gen.mass_bias)
+loop_mass_bias = _jit(gen.loop_mass_bias)
 
 
 @_inline
@@ -50,6 +52,14 @@ def _bias(q, v, p, loop, out):  # type: ignore[no-untyped-def]
         loop_bias(q, v, p, out)
     else:
         bias(q, v, p, out)
+
+
+@_inline
+def _mass_bias(q, v, p, loop, M, h):  # type: ignore[no-untyped-def]
+    if loop:
+        loop_mass_bias(q, v, p, M, h)
+    else:
+        mass_bias(q, v, p, M, h)
 
 
 @_inline
@@ -98,8 +108,7 @@ def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h
         for j in range(5):  # a = (q̈d + Kd q̇d + Kp qd) − (Kp q + Kd q̇), grouped like the controller
             w1[j] = (rqdd[i, j] + cp[5 + j] * rqd[i, j] + cp[j] * rq[i, j]) - (cp[j] * q[j] + cp[5 + j] * v[j])
         if share or cloop:
-            _mass(q, pc, cloop, M)
-            _bias(q, v, pc, cloop, h)
+            _mass_bias(q, v, pc, cloop, M, h)
             for j in range(5):
                 s = 0.0
                 for k in range(5):
@@ -165,8 +174,7 @@ def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h
 def _plant(q, v, tau, pp, fp, ploop, acc, M, h, W, L, shared):  # type: ignore[no-untyped-def]
     """q̈ of the plant: M(q) q̈ = τ − τ_f(v) − h(q, v); ``shared``: M, h hold the plant's already."""
     if not shared:
-        _mass(q, pp, ploop, M)
-        _bias(q, v, pp, ploop, h)
+        _mass_bias(q, v, pp, ploop, M, h)
     rhs = W[6]
     for j in range(5):
         rhs[j] = tau[j] - _friction(v, fp, j) - h[j]
