@@ -71,8 +71,16 @@ def _save(fig: Any, path: str | Path) -> Path:
 
 
 def _title(history: Any) -> str:
+    """Trajectory — controller, and the plant when it is not the nominal model (figures of runs differ)."""
     meta = history.metadata
-    return f"{meta.get('trajectory', '')} — {meta.get('controller', '')}"
+    title = f"{meta.get('trajectory', '')} — {meta.get('controller', '')}"
+    error = meta.get("mass_error")
+    if isinstance(error, (int, float)) and error:
+        return f"{title} (plant mass error {error:+.0%})"
+    plant = meta.get("plant")
+    if isinstance(plant, str) and plant and plant != "nominal model":
+        return f"{title} (plant: {plant[:60]})"
+    return title
 
 
 def _joint_panels(history: Any, values: Any, panels: dict[str, tuple[float, str]], extra_row: int,

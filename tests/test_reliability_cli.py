@@ -196,3 +196,15 @@ def test_unexpected_system_errors_are_one_line(capsys, monkeypatch, raised, code
     monkeypatch.setattr(info, "summary", boom)
     assert main(["info"]) == code
     assert text in _one_line_error(capsys, "info")
+
+
+@pytest.mark.parametrize(("flags", "warned"), [
+    (["--psi", "30"], "--psi 30 rad is more than a full turn (given in degrees? add --deg)"),
+    (["--phi5", "-90"], "--phi5 -90 rad is more than a full turn"),
+    (["--psi", "30", "--deg"], None),
+    (["--psi", "1.5"], None),
+])
+def test_ik_warns_about_angles_that_look_like_degrees(capsys, flags, warned):
+    assert main(["ik", "0", "-1.0", "-1.6", *flags]) == 0
+    err = capsys.readouterr().err
+    assert (f"warning: {warned}" in err) if warned else err == ""

@@ -6,13 +6,14 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 from typing import Any
 
 import numpy as np
 
 from ..machines.hybrid5dof.params import JOINT_NAMES
 
-__all__ = ["register", "solve_point"]
+__all__ = ["register", "solve_point", "unit_warnings"]
 
 
 def solve_point(point: Any, psi: float = 0.0, phi5: float = 0.0, *, all_branches: bool = False) -> dict[str, Any]:
@@ -92,7 +93,17 @@ def _print_text(result: dict[str, Any], mm: bool) -> None:
             print(f"  actuators: X1 = {X1:.6f} {unit}, X2 = {X2:.6f} {unit}{stroke}")
 
 
+def unit_warnings(psi: float, phi5: float, *, deg: bool) -> list[str]:
+    """Notes for angles beyond a full turn given without ``--deg`` (probably degrees)."""
+    if deg:
+        return []
+    return [f"{flag} {value:g} rad is more than a full turn (given in degrees? add --deg)"
+            for flag, value in (("--psi", psi), ("--phi5", phi5)) if math.isfinite(value) and abs(value) > 2 * math.pi]
+
+
 def _run(args: argparse.Namespace) -> int:
+    for note in unit_warnings(args.psi, args.phi5, deg=args.deg):
+        print(f"warning: {note}", file=sys.stderr)
     point = np.array([args.x, args.y, args.z], dtype=float) * (1e-3 if args.mm else 1.0)
     psi, phi5 = (math.radians(args.psi), math.radians(args.phi5)) if args.deg else (args.psi, args.phi5)
     result = solve_point(point, psi, phi5, all_branches=args.all_branches)

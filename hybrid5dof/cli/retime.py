@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from .._io import output_dir
+from .._io import output_dir, writing
 from ..errors import InvalidInput
 
 __all__ = ["plot_limits", "register", "run"]
@@ -48,8 +48,11 @@ def plot_limits(times: Any, profiles: dict[str, Any], retimed: Any, path: Path) 
     bottom.grid(True, alpha=0.3)
     fig.suptitle(f"{retimed.name}: {retimed.source.duration:.4g} s → {retimed.duration:.4g} s")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    try:
+        with writing(path, "the retiming plot"):
+            fig.savefig(path, dpi=110)
+    finally:
+        plt.close(fig)
     return path
 
 

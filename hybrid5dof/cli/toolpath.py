@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from .._io import output_file, write_text
 from ..errors import InvalidInput
 
 __all__ = ["build_run", "register", "triple"]
@@ -133,6 +134,8 @@ def _run(args: argparse.Namespace) -> int:
     from ..outputs import prepare_output_dir, write_outputs
 
     out = prepare_output_dir(args.out)
+    if args.html is not None:
+        output_file(args.html, "the animation --html")  # before the run: its directory must exist
     run = build_run(args)
     if not args.json:
         print(run["feasibility"].summary())
@@ -145,9 +148,9 @@ def _run(args: argparse.Namespace) -> int:
         from ..viz.toolpath import export_toolpath_html
 
         summary["files"].append(str(export_toolpath_html(history, args.html, run["trajectory"])))
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str))
+    write_text(out / "summary.json", json.dumps(summary, indent=2, default=str), "the summary")
     text = history.summary_text() + "\n" + "\n".join(lines) + "\n"
-    (out / "summary.txt").write_text(text)
+    write_text(out / "summary.txt", text, "the summary")
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
     else:

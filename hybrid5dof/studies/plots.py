@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .._io import writing
 from ..errors import InvalidInput
 
 __all__ = ["plot_histograms", "plot_sweep"]
@@ -50,10 +51,12 @@ def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
     import matplotlib.pyplot as plt
 
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(target, dpi=110)
-    plt.close(fig)
+    try:
+        fig.tight_layout()
+        with writing(target, "the study plot"):  # into an existing directory (hybrid5dof._io)
+            fig.savefig(target, dpi=110)
+    finally:
+        plt.close(fig)
     return target
 
 

@@ -13,6 +13,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+from .._io import output_file, writing
 from ..errors import InvalidInput, ViewerError
 
 __all__ = ["CHROMIUM_ENV", "find_chromium", "screenshot"]
@@ -60,6 +61,7 @@ def screenshot(
     Raises:
         ViewerError: no Chromium, the browser failed or timed out, or wrote no image.
         InvalidInput: the HTML file does not exist or the size is not positive.
+        OutputError: ``png_path`` cannot be written (its directory must exist).
     """
     html = Path(html_path).resolve()
     if not html.is_file():
@@ -69,9 +71,9 @@ def screenshot(
     chromium = find_chromium()
     if chromium is None:
         raise ViewerError(f"no Chromium found (tried ${CHROMIUM_ENV} and {', '.join(_CANDIDATES)})")
-    png = Path(png_path).resolve()
-    png.parent.mkdir(parents=True, exist_ok=True)
-    png.unlink(missing_ok=True)
+    png = output_file(Path(png_path).resolve(), "the screenshot")  # into an existing directory (hybrid5dof._io)
+    with writing(png, "the screenshot"):
+        png.unlink(missing_ok=True)
     url = html.as_uri() + (f"#{fragment}" if fragment else "")
     with tempfile.TemporaryDirectory(prefix="hybrid5dof-chromium-") as profile:
         command = [

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from ..._io import writing
 from ...trajectory.base import Trajectory
 from .actuators import UTILISATION_KINDS, ActuatorLoads, actuator_loads, utilisation
 from .params import Params
@@ -121,6 +122,9 @@ def plot_torque_speed(loads: ActuatorLoads, params: Params, path: str | Path, ti
     fig.suptitle(title or "torque–speed needs against each drive (dashed: continuous torque, dotted: max speed)")
     fig.tight_layout()
     path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    try:
+        with writing(path, "the sizing figure"):  # into an existing directory, OutputError otherwise
+            fig.savefig(path, dpi=110)
+    finally:
+        plt.close(fig)
     return path
