@@ -126,10 +126,10 @@ class ToolMotionPath:
         self.starts = np.array([p.start for p in self.pieces])
         self.duration = float(t)
 
-    def locate(self, t: Array) -> tuple[Array, Array, Array, Array]:
+    def locate(self, t: Array) -> tuple[NDArray[np.intp], Array, Array, Array]:
         """Piece index (N,) int, and u, u̇, ü (N,) at times ``t`` (N,) [s]."""
         times = np.asarray(t, dtype=float).reshape(-1)
-        index = np.clip(np.searchsorted(self.starts, times, side="right") - 1, 0, len(self.pieces) - 1)
+        index = np.clip(np.searchsorted(self.starts, times, side="right") - 1, 0, len(self.pieces) - 1).astype(np.intp)
         u, ud, udd = np.empty_like(times), np.empty_like(times), np.empty_like(times)
         for k in np.unique(index):
             mask = index == k

@@ -56,8 +56,9 @@ class ToolPathTrajectory(Trajectory):
         motion: a :class:`~hybrid5dof.toolpath.ToolMotionPath` (e.g. ``ToolPath.timed(frame)``).
         params: robot parameters (reference when ``None``).
         branch: sign of φ5 where the start leaves it free (+1 or −1).
-        psi0: ψ = φ2 + φ4 [rad] at the start when the start axis is vertical (ψ free there); by
-            default φ2(0), i.e. φ4(0) = 0.
+        psi0: ψ = φ2 + φ4 [rad] at the start when the path begins with the axis held vertical (ψ free
+            there; a φ4-only turn is inserted before the axis leaves the pole if needed). By default the
+            ψ the first departure from the pole needs (no turn), or φ2(0) (φ4(0) = 0).
         spin_speed, spin_acceleration: limits of the φ4 turns inserted at pole departures [rad/s, rad/s²].
         name: trajectory name (the motion's by default).
 
@@ -122,8 +123,6 @@ class ToolPathTrajectory(Trajectory):
         if not at_pole or direction is None:
             return None
         options = [(float(unwrap_near(departure_limit(direction, s), psi_prev)), s) for s in (1.0, -1.0)]
-        if psi_prev is None:
-            return options[0] if self.branch == 1 else options[1]
         return min(options, key=lambda option: (abs(option[0] - psi_prev), -option[1] * self.branch))
 
     def _plan(self, motion: ToolMotionPath) -> tuple[list[PiecePlan], dict[int, float]]:
@@ -137,11 +136,10 @@ class ToolPathTrajectory(Trajectory):
         if angle_from_pole(start_axis)[0] >= POLE:  # the start fixes ψ up to the branch
             psi, phi5 = branch_angles(start_axis, float(self.branch))
             psi_prev, phi5_prev = float(unwrap_near(psi[0], self._psi_ref)), float(phi5[0])
-        else:
-            leave = self._departure(first, self._psi_ref)
-            if leave is not None:
-                psi_prev = float(unwrap_near(departure_limit(entry_at_pole(first)[1], float(self.branch)),  # type: ignore[arg-type]
-                                             self._psi_ref))
+        else:  # a start at the pole that leaves it at once: ψ is the departure limit of the chosen branch
+            direction = entry_at_pole(first)[1]
+            if direction is not None:
+                psi_prev = float(unwrap_near(departure_limit(direction, float(self.branch)), self._psi_ref))
         for k, piece in enumerate(pieces):
             if piece.kind == "dwell" and isinstance(piece.geometry, Hold) and k + 1 < len(pieces):
                 leave = self._departure(pieces[k + 1], psi_prev)
@@ -205,7 +203,7 @@ class ToolPathTrajectory(Trajectory):
         c_psi, c_phi5 = np.linalg.solve(vander, psi), np.linalg.solve(vander, phi5)
         return float(c_psi[0]), c_psi[1] / h, 2.0 * c_psi[2] / h**2, c_phi5[1] / h, 2.0 * c_phi5[2] / h**2
 
-    def _orientation(self, index: Array, u: Array, ud: Array, udd: Array, sample: ToolMotion,
+    def _orientation(self, index: NDArray[np.intp], u: Array, ud: Array, udd: Array, sample: ToolMotion,
                      times: Array) -> tuple[Array, ...]:
         n = u.size
         psi, phi5, psi_d, phi5_d, psi_dd, phi5_dd = (np.zeros(n) for _ in range(6))
