@@ -123,10 +123,19 @@ def test_from_npz_on_a_file_that_is_not_a_history_is_named(tmp_path, case):
 def test_sample_workspace_refuses_before_allocating(robot, kwargs, what):
     from hybrid5dof.workspace import sample_workspace
 
-    target = robot if "grid" in kwargs else None  # a grid on the closed form only evaluates (φ1, φ2, φ3)
     with pytest.raises(InvalidInput, match="over the limit of 4 GiB") as info:
-        sample_workspace(target, method="pinocchio", **kwargs) if target is not None else sample_workspace(**kwargs)
+        sample_workspace(robot, method="pinocchio", **kwargs)
     assert what in str(info.value)
+
+
+def test_the_machine_workspace_sampler_refuses_too(robot):
+    """The hybrid machine's closed-form sampler (a wrapper over the generic one) refuses the same way."""
+    try:
+        from hybrid5dof.machines.hybrid5dof.workspace import sample_workspace
+    except ImportError:
+        pytest.skip("no machine-specific sampler")
+    with pytest.raises(InvalidInput, match="10,000,000,000 samples needs ≈ 224 GiB"):
+        sample_workspace(samples=10**10)
 
 
 def test_voxel_count_and_the_limit_follow_the_environment(monkeypatch):
@@ -137,3 +146,16 @@ def test_voxel_count_and_the_limit_follow_the_environment(monkeypatch):
     monkeypatch.setenv("HYBRID5DOF_MEMORY_LIMIT", "10KiB")
     with pytest.raises(InvalidInput, match=r"voxel_count: 1,000 points needs ≈ 54.7 KiB.*limit of 10 KiB"):
         voxel_count(points, 0.5)
+
+
+@pytest.mark.parametrize("dt", [1e-9, 1e-8])
+def test_sampling_a_trajectory_too_finely_is_refused_before_allocating(robot, dt):
+    from hybrid5dof import trajectory
+    from hybrid5dof.feasibility import check
+
+    saddle = trajectory.saddle()
+    with pytest.raises(InvalidInput, match=rf"sampling 'saddle' \(12 s\) every dt = {dt:g} s.*over the limit"):
+        saddle.times(dt)
+    with pytest.raises(InvalidInput, match="use a larger dt"):
+        check(robot, saddle, dt=dt)
+    assert saddle.times(1e-3).shape == (12001,)  # 12 s every ms: fine
