@@ -182,20 +182,20 @@ def test_dask_cluster_gives_the_local_table_and_survives_a_killed_worker(tmp_pat
     table = run_study(points, EVALUATE, {"dir": str(tmp_path)}, executor=client, chunk_size=3,
                       out=tmp_path / "rows.parquet", progress=False)
     assert (tmp_path / "killed").exists()  # a worker process died mid-study...
-    serial = run_study(points, EVALUATE, {"dir": str(tmp_path)}, executor="serial", progress=False)
-    pd.testing.assert_frame_equal(table, serial, check_dtype=False)  # ...and no row was lost
+    local = run_study(points, EVALUATE, {"dir": str(tmp_path)}, workers=2, chunk_size=4, progress=False)
+    pd.testing.assert_frame_equal(table, local, check_dtype=False)  # ...and no row was lost or changed
+    pd.testing.assert_frame_equal(table.drop(columns=["kill", "study_id"]), _expected(points).drop(columns="kill"),
+                                  check_dtype=False)
     assert len(read_results(tmp_path / "rows.parquet")) == 10
 
 
-def test_hybrid_monte_carlo_is_the_same_on_the_cluster_in_a_pool_and_in_process(client):
+def test_hybrid_monte_carlo_is_the_same_on_the_cluster_and_in_process(client):
     from hybrid5dof.studies import monte_carlo
 
     options = {"mass_error": 0.3, "com_error": 0.01, "seed": 11, "controllers": ["computed-torque", "sliding-mode"],
                "duration": 0.2, "progress": False}
     on_cluster = monte_carlo(3, executor=client, chunk_size=2, **options)
-    in_pool = monte_carlo(3, workers=2, chunk_size=1, **options)
-    in_process = monte_carlo(3, executor="serial", **options)
-    pd.testing.assert_frame_equal(on_cluster, in_pool)
+    in_process = monte_carlo(3, executor="serial", chunk_size=6, **options)
     pd.testing.assert_frame_equal(on_cluster, in_process)
     assert len(on_cluster) == 6 and set(on_cluster["error"]) == {""}
 

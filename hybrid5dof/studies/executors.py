@@ -114,7 +114,7 @@ def iter_local(chunks: list[Chunk], evaluate: Callable[..., Any], context: Any, 
     serial = len(chunks)
     while pending:
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=_mp_context())
-        broken = False
+        broken = drained = False
         try:
             futures: dict[Future[Rows], int] = {
                 pool.submit(run_chunk, evaluate, points, context): key for key, (points, _) in pending.items()
@@ -131,8 +131,11 @@ def iter_local(chunks: list[Chunk], evaluate: Callable[..., Any], context: Any, 
                         continue
                     points, _ = pending.pop(key)
                     yield points, rows
+            drained = True
         finally:
-            pool.shutdown(wait=not broken, cancel_futures=True)
+            # join the workers after a normal end; after a break, or when the caller stops early
+            # (an interrupt, a full disk), do not wait for the chunks still running
+            pool.shutdown(wait=drained and not broken, cancel_futures=True)
         for key in list(pending):  # only a broken pool leaves chunks behind
             points, attempts = pending.pop(key)
             attempts += 1
@@ -156,19 +159,23 @@ def iter_dask(chunks: list[Chunk], evaluate: Callable[..., Any], context: Any,
 
     futures = {submit(points): points for points in chunks}
     stream = as_completed(list(futures))
-    for future in stream:
-        points = futures.pop(future)
-        try:
-            rows = future.result()
-        except Exception as exc:  # KilledWorker, a lost scheduler connection's CancelledError…
-            if len(points) > 1:
-                for point in points:
-                    retry = submit([point])
-                    futures[retry] = [point]
-                    stream.add(retry)
-            else:
-                yield points, [{**points[0], "error": f"WorkerDied: {error_message(exc)}"}]
-            continue
-        finally:
-            future.release()
-        yield points, rows
+    try:
+        for future in stream:
+            points = futures.pop(future)
+            try:
+                rows = future.result()
+            except Exception as exc:  # KilledWorker, a lost scheduler connection's CancelledError…
+                if len(points) > 1:
+                    for point in points:
+                        retry = submit([point])
+                        futures[retry] = [point]
+                        stream.add(retry)
+                else:
+                    yield points, [{**points[0], "error": f"WorkerDied: {error_message(exc)}"}]
+                continue
+            finally:
+                future.release()
+            yield points, rows
+    finally:
+        if futures:  # the caller stopped early: free the user's cluster of the rest
+            client.cancel(list(futures))
