@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -25,10 +26,18 @@ from .drive_params import ACTUATOR_NAMES
 from .parallel import check_singularity
 from .params import Params
 
-__all__ = ["UTILISATION_KINDS", "ActuatorLoads", "HybridActuators", "actuator_loads", "drive_plant_params",
-           "utilisation"]
+__all__ = ["UTILISATION_KINDS", "ActuatorLoads", "HybridActuators", "actuator_loads", "drive_loop",
+           "drive_plant_params", "utilisation"]
 
 Array = NDArray[np.float64]
+
+
+@functools.lru_cache(maxsize=4)
+def drive_loop(params: Params) -> Any:
+    """The closed-loop machine of :func:`drive_plant_params` (built once per parameter set, shared)."""
+    from .closed_loop import load_closed_loop
+
+    return load_closed_loop(drive_plant_params(params))
 
 
 def drive_plant_params(params: Params) -> Params:
@@ -56,9 +65,7 @@ class HybridActuators:
 
     @cached_property
     def _loop(self) -> Any:
-        from .closed_loop import load_closed_loop
-
-        return load_closed_loop(drive_plant_params(self.params))
+        return drive_loop(self.params)
 
     def _slopes(self, phi2: Any) -> tuple[Any, Any, Any]:
         """``(L3/2) tan φ2``, ``k = L3/(2cos²φ2)`` and ``dk/dφ2 = L3 sin φ2/cos³φ2``."""
@@ -149,12 +156,10 @@ def actuator_loads(params: Params, times: Any, q: Any, qd: Any, qdd: Any, *, loo
     torque adds the drive's own friction and efficiency (:meth:`~hybrid5dof.drives.DriveMaths.motor_torque`).
 
     Args:
-        loop: a closed-loop machine of ``drive_plant_params(params)`` to reuse (built when ``None``).
+        loop: a closed-loop machine of ``drive_plant_params(params)`` (:func:`drive_loop` when ``None``).
     """
-    from .closed_loop import load_closed_loop
-
     drives: DriveBank = params.drives.bank()
-    loop = load_closed_loop(drive_plant_params(params)) if loop is None else loop
+    loop = drive_loop(params) if loop is None else loop
     q, qd, qdd = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, qdd))
     effort = np.array([loop.inverse_dynamics(qk, vk, ak, check_limits=False) for qk, vk, ak in zip(q, qd, qdd,
                                                                                                     strict=True)])

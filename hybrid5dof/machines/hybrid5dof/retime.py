@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from ...errors import InfeasibleTrajectory
 from ...retime import RetimedTrajectory, retime, uniformly_slowed
 from ...trajectory.base import Trajectory
-from .actuators import HybridActuators, actuator_loads, drive_plant_params, utilisation
+from .actuators import HybridActuators, actuator_loads, drive_loop, utilisation
 from .params import Params
 
 __all__ = ["INSTANT_KINDS", "DriveConstraint", "limit_profiles", "limit_utilisation", "retime_machine"]
@@ -51,12 +51,10 @@ class DriveConstraint:
     """
 
     def __init__(self, params: Params, *, thermal: bool = False) -> None:
-        from .closed_loop import load_closed_loop
-
         self.params = params
         self.drives = params.drives.bank()
         self.actuators = HybridActuators(params)
-        self.view = load_closed_loop(drive_plant_params(params)).serial_model()
+        self.view = drive_loop(params).serial_model()
         self.thermal = bool(thermal)
 
     def coefficients(self, s: Array, q: Array, qs: Array, qss: Array, sd_guess: Array) -> tuple[Array, ...]:
@@ -161,14 +159,12 @@ def retime_machine(trajectory: Trajectory, params: Params, *, grid_points: int =
     Raises:
         InfeasibleTrajectory: the path leaves a joint range, or no timing meets the limits.
     """
-    from .closed_loop import load_closed_loop
-
     _check_positions(trajectory, params, samples)
     constraint = DriveConstraint(params, thermal=thermal)
     retimed = retime(trajectory, velocity_limits=params.velocity_limits,
                      acceleration_limits=params.drives.acceleration_limits, constraints=[constraint],
                      grid_points=grid_points, iterations=iterations)
-    loop = load_closed_loop(drive_plant_params(params))
+    loop = drive_loop(params)
     report = limit_utilisation(retimed, params, samples=samples, thermal=thermal, loop=loop)
     factor = 1.0
     for _ in range(12):  # each pass: speed terms scale 1/k, inertial ones 1/k²; a few passes settle it
