@@ -110,9 +110,16 @@ def test_npz_path_is_the_file_written(tmp_path):
     assert written == tmp_path / "run.data.npz" and written.is_file()
 
 
-def test_directory_outputs_are_created_with_their_parents(tmp_path):
+def test_directory_outputs_are_created_with_their_parents(tmp_path, monkeypatch):
     from hybrid5dof import plots
 
+    def save(fig, path):  # no PNG encoding (slow): the directory rule is what is tested
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
+        return _io.write_text(path, "figure", "the figure")
+
+    monkeypatch.setattr(plots, "_save", save)
     out = tmp_path / "a" / "b" / "figures"
     files = plots.save_all(_history(), out)
     assert out.is_dir() and len(files) >= 3 and all(Path(f).parent == out for f in files)
