@@ -7,6 +7,8 @@ callers that only know the standard library can still catch them.
 
 from __future__ import annotations
 
+from typing import Any
+
 __all__ = [
     "ConvergenceError",
     "Hybrid5dofError",
@@ -67,7 +69,7 @@ class SimulationDiverged(Hybrid5dofError, RuntimeError):
             ``simulate`` could keep one, else ``None``.
     """
 
-    history: object = None
+    history: Any = None
 
 
 class ViewerError(Hybrid5dofError, RuntimeError):

@@ -48,7 +48,7 @@ def _watch_parent(parent: int) -> None:
 def _bridge(host: str, zmq_url: str | None, port: int | None) -> Any:
     from meshcat.servers.zmqserver import ZMQWebSocketBridge
 
-    class LocalBridge(ZMQWebSocketBridge):  # type: ignore[misc]
+    class LocalBridge(ZMQWebSocketBridge):
         """meshcat's bridge with its web server bound to ``host`` (meshcat binds every interface)."""
 
         def make_app(self) -> Any:
