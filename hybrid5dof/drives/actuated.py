@@ -33,6 +33,10 @@ class ActuatorMap(Protocol):
         """``(u, u̇, ü)`` (N, n) each of a joint motion (N, nv) each."""
         ...
 
+    def actuator_motion(self, q: Array, qd: Array, qdd: Array) -> tuple[Array, Array, Array]:
+        """``(u, u̇, ü)`` (n,) each of one joint motion sample (nv,) each."""
+        ...
+
     def joint_efforts(self, q: Array, w: Array) -> Array:
         """Joint efforts ``τ = (∂u/∂q)ᵀ w`` (nv,) of actuator efforts ``w`` (n,)."""
         ...
@@ -73,10 +77,10 @@ class DriveLog:
         self.times: list[float] = []
         self.rows: list[Array] = []
 
-    def write(self, t: float, **values: Array) -> None:
-        """Store the signals (n,) each evaluated at time ``t`` [s] (keys of :data:`SIGNALS`)."""
-        self.times.append(float(t))
-        self.rows.append(np.stack([np.asarray(values[key], dtype=float) for key, _, _ in SIGNALS]))
+    def write(self, t: float, *values: Array) -> None:
+        """Store the signals (n,) each evaluated at time ``t`` [s], in the order of :data:`SIGNALS`."""
+        self.times.append(t)
+        self.rows.append(np.array(values, dtype=float))
 
     def samples(self, times: Array) -> dict[str, Array]:
         """Each signal at the recorded instants ``times`` (N,) [s, evenly spaced], shape (N, n) each."""

@@ -71,10 +71,8 @@ class _DriveController(Controller):
         """Current loop and log: ``(τ (nv,), x_i_dot, di_dt)``."""
         d = self.drives
         voltage, unclipped_v, xi_dot, di_dt = current_loop(d, self.gains, current_cmd, current, omega, x_i)
-        self.log.write(t, voltage=voltage, current=current, current_cmd=current_cmd, speed=omega,
-                       torque=d.torque_constant * current, power=voltage * current,
-                       voltage_saturated=(unclipped_v != voltage).astype(float),
-                       current_saturated=(unclipped_cmd != current_cmd).astype(float))
+        self.log.write(t, voltage, current, current_cmd, omega, d.torque_constant * current, voltage * current,
+                       unclipped_v != voltage, unclipped_cmd != current_cmd)  # the order of SIGNALS
         return self.actuators.joint_efforts(q, d.delivered_effort(current, omega)), xi_dot, di_dt
 
     def actuator_report(self, times: Array) -> list[dict[str, Any]]:
@@ -127,14 +125,13 @@ class DriveCascade(_DriveController):
     def compute(self, t: float, q: Array, v: Array, reference: Any, x: Array) -> tuple[Array, Array]:
         """Joint efforts of the drives' currents and ``[ẋ_v, ẋ_i, di/dt]``."""
         n, d = self.n_motors, self.drives
-        u_ref, ud_ref, udd_ref = self.actuators.actuator_reference(reference.q[None, :], reference.qd[None, :],
-                                                                   reference.qdd[None, :])
+        u_ref, ud_ref, udd_ref = self.actuators.actuator_motion(reference.q, reference.qd, reference.qdd)
         u, ud = self.actuators.actuator_state(q, v)
         ratio = d.ratio
         theta, omega = ratio * u, ratio * ud
         x_v, x_i, current = x[:n], x[n : 2 * n], x[2 * n :]
-        cmd, unclipped, xv_dot = velocity_loop(d, self.gains, ratio * u_ref[0], ratio * ud_ref[0], theta, omega,
-                                               x_v, self._accel_gain * ratio * udd_ref[0])
+        cmd, unclipped, xv_dot = velocity_loop(d, self.gains, ratio * u_ref, ratio * ud_ref, theta, omega,
+                                               x_v, self._accel_gain * ratio * udd_ref)
         tau, xi_dot, di_dt = self._current_stage(t, q, omega, cmd, unclipped, x_i, current)
         return tau, np.concatenate([xv_dot, xi_dot, di_dt])
 

@@ -24,6 +24,7 @@ same formulas (:class:`DriveMaths`) run on all motors at once.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, fields
 from typing import Any
@@ -280,6 +281,14 @@ class DriveBank(DriveMaths):
 
     def __len__(self) -> int:
         return len(self.names)
+
+    @functools.cached_property
+    def ratio(self) -> Array:
+        """Transmission ratios ``G`` (n,), computed once (the controllers read them at every stage)."""
+        screw = np.where(self.lead > 0.0, 2.0 * math.pi / np.where(self.lead > 0.0, self.lead, 1.0), 1.0)
+        ratio: Array = np.asarray(screw * self.gear, dtype=np.float64)
+        ratio.flags.writeable = False
+        return ratio
 
 
 def _out(value: Any) -> Any:

@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -72,12 +73,25 @@ class HybridActuators:
         c = np.cos(phi2)
         return 0.5 * self.L3 * np.tan(phi2), 0.5 * self.L3 / (c * c), self.L3 * np.sin(phi2) / (c * c * c)
 
+    def _scalar_slopes(self, phi2: float) -> tuple[float, float, float]:
+        """:meth:`_slopes` of one angle with ``math`` (the controllers' per-stage path)."""
+        c = math.cos(phi2)
+        return 0.5 * self.L3 * math.tan(phi2), 0.5 * self.L3 / (c * c), self.L3 * math.sin(phi2) / (c * c * c)
+
     def actuator_state(self, q: Array, v: Array) -> tuple[Array, Array]:
         """``(u, u̇)`` (5,) each of a joint state (5,) each [m, m, m, rad, rad] and rates."""
-        offset, k, _ = self._slopes(q[1])
+        offset, k, _ = self._scalar_slopes(float(q[1]))
         u = np.array([q[0] - offset, q[0] + offset, q[2], q[3], q[4]])
         ud = np.array([v[0] - k * v[1], v[0] + k * v[1], v[2], v[3], v[4]])
         return u, ud
+
+    def actuator_motion(self, q: Array, qd: Array, qdd: Array) -> tuple[Array, Array, Array]:
+        """``(u, u̇, ü)`` (5,) each of one joint motion sample (5,) each (:meth:`actuator_reference` of one row)."""
+        offset, k, dk = self._scalar_slopes(float(q[1]))
+        bend = k * qdd[1] + dk * qd[1] * qd[1]
+        return (np.array([q[0] - offset, q[0] + offset, q[2], q[3], q[4]]),
+                np.array([qd[0] - k * qd[1], qd[0] + k * qd[1], qd[2], qd[3], qd[4]]),
+                np.array([qdd[0] - bend, qdd[0] + bend, qdd[2], qdd[3], qdd[4]]))
 
     def actuator_reference(self, q: Array, qd: Array, qdd: Array) -> tuple[Array, Array, Array]:
         """``(u, u̇, ü)`` (N, 5) each of a joint motion (N, 5) each."""
@@ -93,12 +107,12 @@ class HybridActuators:
 
     def joint_efforts(self, q: Array, w: Array) -> Array:
         """``τ = Dᵀ w`` (5,): ``τ1 = F1 + F2``, ``τ2 = k (F2 − F1)``, ``τ3..5 = w3..5``."""
-        _, k, _ = self._slopes(q[1])
+        _, k, _ = self._scalar_slopes(float(q[1]))
         return np.array([w[0] + w[1], k * (w[1] - w[0]), w[2], w[3], w[4]])
 
     def actuator_efforts(self, q: Array, tau: Array) -> Array:
         """``w = D⁻ᵀ τ`` (5,): ``F1,2 = τ1/2 ∓ τ2 cos²φ2/L3``, ``w3..5 = τ3..5``."""
-        g = np.cos(q[1]) ** 2 / self.L3
+        g = math.cos(float(q[1])) ** 2 / self.L3
         return np.array([0.5 * tau[0] - g * tau[1], 0.5 * tau[0] + g * tau[1], tau[2], tau[3], tau[4]])
 
     def holding_efforts(self, q: Array) -> Array:
