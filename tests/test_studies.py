@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 import signal
+import time
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +20,7 @@ import pytest
 
 from hybrid5dof.errors import InvalidInput
 from hybrid5dof.studies import per_point, point_id, point_seed, read_results, run_study
+from hybrid5dof.studies.engine import _dask_client
 from hybrid5dof.studies.executors import iter_local
 from hybrid5dof.studies.points import check_points
 
@@ -59,16 +61,25 @@ def _expected(points: list[dict[str, Any]]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
 @pytest.fixture(scope="module")
 def client():
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                       silence_logs=50)
-    dask_client = distributed.Client(cluster)
-    try:
+    """The engine's embedded cluster (what ``executor="dask"`` starts), 2 worker processes; none left after."""
+    with _dask_client("dask", 2) as dask_client:
+        assert len(dask_client.scheduler_info()["workers"]) == 2
         yield dask_client
-    finally:
-        dask_client.close()
-        cluster.close()
+        pids = list(dask_client.run(os.getpid).values())  # the workers now (one was restarted after its kill)
+    deadline = time.monotonic() + 10.0
+    while any(_alive(pid) for pid in pids) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not any(_alive(pid) for pid in pids), f"worker processes {pids} outlived their cluster"
 
 
 # -- points ---------------------------------------------------------------------------------------
