@@ -2,14 +2,35 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import InvalidInput
+from .errors import InvalidInput, SimulationDiverged
 
-__all__ = ["as_batch", "as_finite_array", "as_finite_float", "as_float_array", "as_matrix", "as_vector", "positive_int"]
+__all__ = [
+    "as_batch",
+    "as_duration",
+    "as_finite_array",
+    "as_finite_float",
+    "as_float_array",
+    "as_matrix",
+    "as_times",
+    "as_vector",
+    "check_finite_output",
+    "check_rigid_transform",
+    "fast_pair",
+    "fast_triple",
+    "fast_vector",
+    "positive_int",
+]
+
+Array = NDArray[np.float64]
+
+_FLOAT64 = np.dtype(np.float64)
+_isfinite = math.isfinite
 
 
 #: numpy dtype kinds that are real numbers (signed, unsigned integers, floats); bool, complex,
@@ -128,3 +149,132 @@ def positive_int(value: Any, name: str) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
         raise InvalidInput(f"{name} must be a positive integer, got {value!r}")
     return int(value)
+
+
+# -- cheap checks of the per-state hot paths (Robot's dynamics, the closed-loop models) --------
+def fast_vector(value: Any, shape: tuple[int], name: str) -> Array:
+    """Return ``value`` as a finite float vector of shape ``shape`` = (n,) (cheap for ndarrays).
+
+    A float64 ndarray of the right shape is accepted after one finiteness test on the
+    sum of its entries (NaN or ±inf anywhere makes the sum non-finite); anything else,
+    or a sum that overflows, goes through :func:`hybrid5dof._checks.as_vector`, which
+    converts or raises :class:`InvalidInput` naming the entry.
+    """
+    try:
+        if value.dtype is _FLOAT64 and value.shape == shape and _isfinite(sum(value.tolist())):
+            return value
+    except AttributeError:  # not an ndarray: convert and check below
+        pass
+    return as_vector(value, shape[0], name)
+
+
+def fast_pair(q: Any, v: Any, q_shape: tuple[int], v_shape: tuple[int]) -> tuple[Array, Array]:
+    """:func:`fast_vector` of ``q`` (shape ``q_shape``) and ``v`` (shape ``v_shape``), one sum test."""
+    try:
+        if (
+            q.dtype is _FLOAT64
+            and v.dtype is _FLOAT64
+            and q.shape == q_shape
+            and v.shape == v_shape
+            and _isfinite(sum(q.tolist() + v.tolist()))
+        ):
+            return q, v
+    except AttributeError:
+        pass
+    return as_vector(q, q_shape[0], "q"), as_vector(v, v_shape[0], "v")
+
+
+def fast_triple(
+    q: Any, v: Any, w: Any, q_shape: tuple[int], v_shape: tuple[int], w_name: str
+) -> tuple[Array, Array, Array]:
+    """:func:`fast_vector` of ``q``, ``v`` and ``w`` (``w`` shaped like ``v``), one sum test."""
+    try:
+        if (
+            q.dtype is _FLOAT64
+            and v.dtype is _FLOAT64
+            and w.dtype is _FLOAT64
+            and q.shape == q_shape
+            and v.shape == v_shape
+            and w.shape == v_shape
+            and _isfinite(sum(q.tolist() + v.tolist() + w.tolist()))
+        ):
+            return q, v, w
+    except AttributeError:
+        pass
+    return as_vector(q, q_shape[0], "q"), as_vector(v, v_shape[0], "v"), as_vector(w, v_shape[0], w_name)
+
+
+def check_finite_output(out: Array, what: str, q: Array, v: Array) -> Array:
+    """Return ``out`` if finite, else raise :class:`SimulationDiverged` naming the state.
+
+    Finite inputs can still overflow (bias forces grow like v², so |v| ≳ 1e150 gives inf and
+    ABA then NaN); one float sum catches NaN/inf cheaply, confirmed entry-wise.
+    """
+    if not _isfinite(sum(out.tolist())) and not np.isfinite(out).all():
+        raise SimulationDiverged(
+            f"{what} is not finite ({out.tolist()}) at q={q.tolist()}, v={v.tolist()}: "
+            "the state overflows double precision"
+        )
+    return out
+
+
+# -- times, durations, rigid transforms -------------------------------------------------------
+def as_times(t: Any) -> tuple[Array, bool]:
+    """Return ``t`` as a finite 1-D float array [s] and whether it was an array.
+
+    Raises:
+        InvalidInput: ``t`` is not a scalar or a 1-D array, or holds NaN/inf.
+    """
+    try:
+        times = np.asarray(t, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"t must be a number or a 1-D array of times in s, got {t!r}") from exc
+    if times.ndim > 1:
+        raise InvalidInput(f"t must be a scalar or have shape (N,), got shape {times.shape}")
+    if not np.all(np.isfinite(times)):
+        bad = int(np.argmax(~np.isfinite(times.reshape(-1))))
+        raise InvalidInput(f"t must be finite; entry {bad} is {float(times.reshape(-1)[bad])!r}")
+    return times.reshape(-1), times.ndim == 1
+
+
+def as_duration(value: Any) -> float:
+    """``value`` as a finite duration ≥ 0 [s].
+
+    Raises:
+        InvalidInput: non-numeric, NaN/inf or negative.
+    """
+    duration = as_finite_float(value, "duration")
+    if duration < 0.0:
+        raise InvalidInput(f"duration must be ≥ 0 s, got {duration!r}")
+    return duration
+
+
+
+
+def check_rigid_transform(T: Any, tol: float = 1e-9, name: str = "T") -> Array:
+    """Return ``T`` as a float 4×4 rigid transform or raise :class:`InvalidInput`.
+
+    Args:
+        T: homogeneous transform, shape (4, 4); a ``pinocchio.SE3`` is accepted too.
+        tol: tolerance on orthonormality, det R = 1 and the last row [0, 0, 0, 1].
+        name: the argument's name in error messages.
+    """
+    if hasattr(T, "homogeneous"):
+        T = T.homogeneous
+    T = as_matrix(T, (4, 4), name)
+    R = T[:3, :3]
+    if np.max(np.abs(T[3] - [0.0, 0.0, 0.0, 1.0])) > tol:
+        raise InvalidInput(
+            f"{name} is not a homogeneous transform: its last row is {T[3].tolist()}, expected [0, 0, 0, 1]"
+        )
+    orthogonality = float(np.max(np.abs(R.T @ R - np.eye(3))))
+    if orthogonality > tol:
+        raise InvalidInput(
+            f"{name}'s rotation block is not orthonormal: max |RᵀR − I| = {orthogonality:.3g} > {tol:.3g}"
+        )
+    det = float(np.linalg.det(R))
+    if abs(det - 1.0) > tol:
+        raise InvalidInput(
+            f"{name}'s rotation block has det = {det:.6g}; a rotation needs det = +1 (reflections refused)"
+        )
+    return T

@@ -11,11 +11,12 @@ import math
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import NDArray
 
 from .errors import InvalidParameters
 
-__all__ = ["check_inertia", "pseudo_inertia"]
+__all__ = ["check_inertia", "massless_joints", "pseudo_inertia"]
 
 
 def pseudo_inertia(mass: float, com: NDArray[np.float64], inertia_com: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -85,3 +86,26 @@ def check_inertia(name: str, mass: float, com: Any, inertia_com: Any, *, allow_m
     eig = np.linalg.eigvalsh(pseudo_inertia(mass, com_a, inertia))
     if eig[0] < -1e-9 * max(float(eig[-1]), 1.0):
         raise InvalidParameters(f"{name}: pseudo-inertia is not positive semi-definite (eigenvalues {eig.tolist()})")
+
+
+def massless_joints(model: pin.Model) -> list[tuple[str, list[str]]]:
+    """The moving joints that carry no mass and no rotor inertia, each with the links it moves.
+
+    Such a joint makes the mass matrix singular: forward dynamics is undefined (Pinocchio's ABA then
+    returns NaN/inf). Legitimate in a kinematics-only model, or for the loop-closing sliders of a
+    closed-loop machine whose motion the constraints fix.
+
+    Returns:
+        ``[(joint name, [link names]), ...]``, empty when every moving joint carries mass.
+    """
+    found = []
+    for joint in range(1, model.njoints):
+        nv, idx_v = model.joints[joint].nv, model.joints[joint].idx_v
+        if nv == 0 or np.any(np.asarray(model.armature)[idx_v:idx_v + nv] > 0.0):
+            continue
+        subtree = list(model.subtrees[joint])
+        if sum(model.inertias[j].mass for j in subtree) > 0.0:
+            continue
+        links = sorted({f.name for f in model.frames if f.parentJoint in subtree and f.type == pin.FrameType.BODY})
+        found.append((str(model.names[joint]), links))
+    return found

@@ -184,6 +184,19 @@ class MachineHooks:
         """The machine with its loops closed, for ``simulate(closed_loop=True)``; ``None``: it has none."""
         return None
 
+    def with_rotors(self, armature: Array, viscous: Array) -> tuple[MachineHooks | None, Any]:
+        """This machine with motor rotors added at the robot's joints, for a plant that carries them.
+
+        Args:
+            armature: reflected rotor inertia added per joint (nv,) [kg or kg·m²].
+            viscous: reflected rotor damping added per joint (nv,) [N·s/m or N·m·s/rad].
+
+        Returns:
+            ``(hooks, params)``: the hooks of the plant and the machine's parameter set with the
+            rotors (``None`` for a machine that keeps none); ``(None, None)`` for a plain robot.
+        """
+        return (None if self is NO_HOOKS else self), None
+
     def compiled_backend(self) -> Any:
         """A compiled simulation loop for ``simulate(backend="compiled" | "auto")``; ``None``: it has none.
 

@@ -20,9 +20,8 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from ._checks import as_finite_float, as_vector, positive_int
+from ._checks import as_finite_float, as_vector, check_rigid_transform, positive_int
 from .errors import ConvergenceError, InvalidInput
-from .machines.hybrid5dof.kinematics.inverse import check_rigid_transform
 from .robot import Robot
 
 __all__ = ["IKResult", "solve"]

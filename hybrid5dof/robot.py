@@ -16,14 +16,9 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from .dynamics import (
-    JointFriction,
-    check_finite_output,
-    fast_pair,
-    fast_triple,
-    fast_vector,
-)
+from ._checks import check_finite_output, fast_pair, fast_triple, fast_vector
 from .errors import InvalidInput, ModelError
+from .friction import JointFriction
 
 __all__ = ["REFERENCE_FRAMES", "Robot", "prismatic_joints"]
 
@@ -216,7 +211,7 @@ class Robot:
         return (self.tool_frame_id if frame is None else self.frame_id(frame)), REFERENCE_FRAMES[reference]
 
     # -- dynamics (the core set; batched forms live in hybrid5dof.dynamics) --------------
-    # Inputs go through dynamics.fast_vector: a float64 ndarray of the right shape costs one
+    # Inputs go through _checks.fast_vector: a float64 ndarray of the right shape costs one
     # finiteness test; anything else is converted and checked by _checks.as_vector.
     # Rotor inertia is Pinocchio's model.armature, so crba/rnea/aba/kinetic energy include it.
     _friction: JointFriction | None = None
@@ -231,7 +226,7 @@ class Robot:
 
     @property
     def friction(self) -> JointFriction:
-        """Joint friction applied by the dynamics methods (:class:`hybrid5dof.dynamics.JointFriction`).
+        """Joint friction applied by the dynamics methods (:class:`hybrid5dof.friction.JointFriction`).
 
         Defaults to the ``friction=`` given at construction (the machines give theirs), else none;
         assign a ``JointFriction`` to change it.
@@ -301,7 +296,7 @@ class Robot:
 
     def _refuse_singular_mass(self) -> None:
         """Raise :class:`ModelError` naming a moving joint that carries no mass (M(q) singular), if any."""
-        from .urdf_loader import massless_joints
+        from .inertia import massless_joints
 
         massless = massless_joints(self.model)
         if massless:

@@ -18,7 +18,7 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import InvalidParameters, ModelError
-from .inertia import check_inertia
+from .inertia import check_inertia, massless_joints
 from .robot import Robot
 
 __all__ = ["from_urdf", "massless_joints"]
@@ -96,29 +96,6 @@ def _check_inertials(root: ET.Element, where: str) -> None:
             check_inertia(name, mass, com, tensor)
         except InvalidParameters as exc:
             raise ModelError(f"inconsistent inertial: {exc}") from exc
-
-
-def massless_joints(model: pin.Model) -> list[tuple[str, list[str]]]:
-    """The moving joints that carry no mass and no rotor inertia, each with the links it moves.
-
-    Such a joint makes the mass matrix singular: forward dynamics is undefined (Pinocchio's ABA then
-    returns NaN/inf). Legitimate in a kinematics-only model, or for the loop-closing sliders of a
-    closed-loop machine whose motion the constraints fix.
-
-    Returns:
-        ``[(joint name, [link names]), ...]``, empty when every moving joint carries mass.
-    """
-    found = []
-    for joint in range(1, model.njoints):
-        nv, idx_v = model.joints[joint].nv, model.joints[joint].idx_v
-        if nv == 0 or np.any(np.asarray(model.armature)[idx_v:idx_v + nv] > 0.0):
-            continue
-        subtree = list(model.subtrees[joint])
-        if sum(model.inertias[j].mass for j in subtree) > 0.0:
-            continue
-        links = sorted({f.name for f in model.frames if f.parentJoint in subtree and f.type == pin.FrameType.BODY})
-        found.append((str(model.names[joint]), links))
-    return found
 
 
 def _check_moving_mass(model: pin.Model, where: str) -> None:

@@ -1,15 +1,19 @@
-"""Workspace of the tool point: joint-space sampling, bounds, voxel volume, membership, slices.
+"""Workspace of the tool point, for any robot: joint-space sampling, bounds, voxel volume, slices.
 
 Two routes produce the tool-point cloud from joint samples within the limits:
 
-* ``"closed_form"`` (the hybrid robot): p = [−L1 sin φ2, −φ1 − L1 cos φ2, −φ3 − L0] (SPEC §4)
-  depends on φ1, φ2, φ3 only, because the φ4 and φ5 axes meet at the tool point. On a grid
-  the φ4 × φ5 sub-grid is therefore skipped: the report's 100×30×25×10×10 = 7.5 M-sample grid
-  becomes 75 000 distinct points (each standing for 100 samples) and runs in milliseconds.
+* ``"closed_form"``: the robot's machine gives its tool points in closed form
+  (:meth:`hybrid5dof.machine.MachineHooks.tool_points`); when only its first
+  ``tool_point_joints`` joints place the tool point (the hybrid robot: φ1, φ2, φ3, because the
+  φ4 and φ5 axes meet at the tool point), a grid skips the others: the report's
+  100×30×25×10×10 = 7.5 M-sample grid becomes 75 000 distinct points (each standing for 100
+  samples) and runs in milliseconds.
 * ``"pinocchio"`` (any :class:`~hybrid5dof.Robot`): forward kinematics of every sample, in chunks.
 
 Unlimited joints (±inf limits, the hybrid robot's φ4, φ5) are sampled over (−π, π].
-The plot (the report's Fig. 7) is :func:`hybrid5dof.workspace_plot.plot_workspace`.
+The hybrid machine's exact volume, membership test and the report's grid are in
+:mod:`hybrid5dof.machines.hybrid5dof.workspace`; the plot (the report's Fig. 7) is
+:func:`hybrid5dof.workspace_plot.plot_workspace`.
 """
 
 from __future__ import annotations
@@ -28,21 +32,14 @@ from ._checks import as_batch, as_finite_float, positive_int
 from ._memory import check_memory
 from .errors import InvalidInput, ModelError
 from .joint_grid import finite_limits, grid_axes, joint_samples, limits_arg
-from .machines.hybrid5dof._resolve import resolve_params
-from .machines.hybrid5dof.kinematics import inverse_position
-from .machines.hybrid5dof.kinematics.forward import tool_point
-from .machines.hybrid5dof.params import REFERENCE, Params
-from .machines.hybrid5dof.serial import load
+from .machine import hooks_of
 from .robot import Robot
 
 __all__ = [
     "METHODS",
-    "REPORT_GRID",
     "VOXEL_BYTES_PER_POINT",
     "WorkspaceCloud",
-    "contains",
     "cross_section",
-    "exact_volume",
     "grid_axes",
     "joint_samples",
     "sample_workspace",
@@ -51,9 +48,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-
-#: The report's joint grid (φ1, φ2, φ3, φ4, φ5): 7.5 M samples.
-REPORT_GRID = (100, 30, 25, 10, 10)
 
 #: Routes accepted by ``method=`` of :func:`sample_workspace`.
 METHODS = ("auto", "closed_form", "pinocchio")
@@ -102,8 +96,10 @@ def _chunks(total: int, chunk: int, progress: bool, desc: str) -> Iterator[tuple
             bar.update(stop - start)
 
 
-def _closed_form_points(q: Array, params: Params) -> Array:
-    return np.column_stack(tool_point(q[:, 0], q[:, 1], q[:, 2], params))
+def _closed_form_points(robot: Robot, q: Array) -> Array:
+    points = hooks_of(robot).tool_points(q)
+    assert points is not None  # sample_workspace picked the closed form because the hooks have one
+    return np.asarray(points, dtype=float)
 
 
 def _pinocchio_points(robot: Robot, q: Array) -> Array:
@@ -116,7 +112,7 @@ def _pinocchio_points(robot: Robot, q: Array) -> Array:
 
 
 def sample_workspace(
-    robot: Robot | Params | None = None,
+    robot: Robot,
     *,
     samples: int | None = None,
     grid: Any = None,
@@ -130,44 +126,44 @@ def sample_workspace(
     """Tool-point cloud of a joint-space sampling (random or grid) within the limits.
 
     Args:
-        robot: a :class:`~hybrid5dof.Robot`, or a hybrid :class:`~hybrid5dof.Params` (closed form
-            only), or ``None`` for the reference hybrid robot.
+        robot: a :class:`~hybrid5dof.Robot` (for the hybrid machine by parameter set or ``None``:
+            :func:`hybrid5dof.machines.hybrid5dof.workspace.sample_workspace`).
         samples: number of uniform random samples (exclusive with ``grid``).
-        grid: values per joint, e.g. :data:`REPORT_GRID` (exclusive with ``samples``).
+        grid: values per joint, e.g. the hybrid's ``REPORT_GRID`` (exclusive with ``samples``).
         seed: random seed for ``samples``.
-        method: ``"auto"`` (closed form for the hybrid robot, else Pinocchio), ``"closed_form"``
-            or ``"pinocchio"``.
+        method: ``"auto"`` (the closed form when the robot's machine has one, else Pinocchio),
+            ``"closed_form"`` or ``"pinocchio"``.
         lower, upper: joint limits overriding the robot's, shape (nq,) (SI).
         chunk: samples per chunk (memory and progress granularity).
         progress: show a tqdm progress bar.
 
     Returns:
-        The :class:`WorkspaceCloud`. With the closed form on a grid, only the (φ1, φ2, φ3)
-        sub-grid is evaluated: ``points`` is shorter than ``n_samples``.
+        The :class:`WorkspaceCloud`. With the closed form on a grid, only the sub-grid of the
+        machine's ``tool_point_joints`` is evaluated: ``points`` is shorter than ``n_samples``.
 
     Raises:
         InvalidInput: both or neither of ``samples``/``grid``, bad counts, bad limits, unknown method.
-        ModelError: ``"closed_form"`` for a non-hybrid robot; a model with nq ≠ nv.
+        ModelError: ``"closed_form"`` for a robot whose machine has no closed form; a model with nq ≠ nv.
     """
     if method not in METHODS:
         raise InvalidInput(f"method must be one of {list(METHODS)}, got {method!r}")
     if (samples is None) == (grid is None):
         raise InvalidInput("give exactly one of samples=N (random) or grid=(n1, ..., n_nq)")
     chunk = positive_int(chunk, "chunk")
-    robot_obj, params = _resolve(robot)
-    if method == "auto":
-        method = "closed_form" if params is not None else "pinocchio"
-    if method == "closed_form" and params is None:
-        raise ModelError("method='closed_form' needs the hybrid robot (robot.params is None for this model)")
-    if method == "pinocchio" and robot_obj is None:
-        robot_obj = load(params)
-    nq = 5 if robot_obj is None else robot_obj.nq
-    if robot_obj is not None and robot_obj.nq != robot_obj.nv:
+    if not isinstance(robot, Robot):
+        raise InvalidInput(f"robot must be a hybrid5dof.Robot, got {type(robot).__name__} {robot!r:.60}")
+    nq = robot.nq
+    if robot.nq != robot.nv:
         raise ModelError(
-            f"joint-space sampling needs nq == nv (no continuous or free joints), got nq={nq}, nv={robot_obj.nv}"
+            f"joint-space sampling needs nq == nv (no continuous or free joints), got nq={nq}, nv={robot.nv}"
         )
-    default_lo = params.lower if params is not None else robot_obj.q_lower  # type: ignore[union-attr]
-    default_hi = params.upper if params is not None else robot_obj.q_upper  # type: ignore[union-attr]
+    hooks = hooks_of(robot)
+    has_closed_form = hooks.tool_points(robot.neutral()[None]) is not None
+    if method == "auto":
+        method = "closed_form" if has_closed_form else "pinocchio"
+    if method == "closed_form" and not has_closed_form:
+        raise ModelError(f"method='closed_form' needs a machine with closed-form tool points; {robot.name!r} has none")
+    default_lo, default_hi = robot.q_lower, robot.q_upper
     lo_raw = default_lo if lower is None else limits_arg(lower, nq, "lower")
     hi_raw = default_hi if upper is None else limits_arg(upper, nq, "upper")
     lo, hi = finite_limits(lo_raw, hi_raw, nq)
@@ -176,9 +172,11 @@ def sample_workspace(
         axes = grid_axes(lo_raw, hi_raw, grid)
         n_samples = math.prod(len(a) for a in axes)
         if method == "closed_form":
-            mesh = np.meshgrid(*axes[:3], indexing="ij")
-            q3 = np.column_stack([m.reshape(-1) for m in mesh])
-            points = _closed_form_points(q3, params)  # type: ignore[arg-type]
+            # only the joints that place the tool point; the others stand at their first grid value
+            moving = nq if hooks.tool_point_joints is None else hooks.tool_point_joints
+            mesh = np.meshgrid(*axes[:moving], indexing="ij")
+            rest = [np.full(mesh[0].size, axis[0]) for axis in axes[moving:]]
+            points = _closed_form_points(robot, np.column_stack([m.reshape(-1) for m in mesh] + rest))
             return WorkspaceCloud(points, n_samples, method, lo, hi)
         shape = tuple(len(a) for a in axes)
         check_memory(n_samples * _POINT_BYTES, f"sample_workspace: a grid of {n_samples:,} samples",
@@ -187,7 +185,7 @@ def sample_workspace(
         for start, stop in _chunks(n_samples, chunk, progress, "workspace grid"):
             index = np.unravel_index(np.arange(start, stop), shape)
             q = np.column_stack([axes[j][index[j]] for j in range(nq)])
-            out[start:stop] = _pinocchio_points(robot_obj, q)  # type: ignore[arg-type]
+            out[start:stop] = _pinocchio_points(robot, q)
         return WorkspaceCloud(out, n_samples, method, lo, hi)
 
     count = positive_int(samples, "samples")
@@ -197,20 +195,10 @@ def sample_workspace(
     for start, stop in _chunks(count, chunk, progress, "workspace samples"):
         q = lo + (hi - lo) * rng.random((stop - start, nq))
         if method == "closed_form":
-            out[start:stop] = _closed_form_points(q, params)  # type: ignore[arg-type]
+            out[start:stop] = _closed_form_points(robot, q)
         else:
-            out[start:stop] = _pinocchio_points(robot_obj, q)  # type: ignore[arg-type]
+            out[start:stop] = _pinocchio_points(robot, q)
     return WorkspaceCloud(out, count, method, lo, hi)
-
-
-def _resolve(robot: Robot | Params | None) -> tuple[Robot | None, Params | None]:
-    if robot is None:
-        return None, REFERENCE
-    if isinstance(robot, Params):
-        return None, robot
-    if isinstance(robot, Robot):
-        return robot, robot.params
-    raise InvalidInput(f"robot must be a hybrid5dof.Robot, a hybrid5dof.Params or None, got {type(robot).__name__}")
 
 
 def _as_points(points: Any) -> Array:
@@ -271,46 +259,6 @@ def volume(points: Any, voxel: float) -> float:
     """
     h = as_finite_float(voxel, "voxel")
     return voxel_count(points, h) * h**3
-
-
-def exact_volume(params: Params | None = None) -> float:
-    """Exact tool-point workspace volume of the hybrid robot [m³].
-
-    In the (x, y) plane the tool point runs on an arc of radius L1 about (0, −φ1); the arc is a
-    graph over x ∈ [−L1 sin φ2max, −L1 sin φ2min], and φ1 translates it along y, so the swept
-    area is that x-width × (φ1 range); φ3 extrudes it along z:
-    ``V = L1 (sin φ2max − sin φ2min) · Δφ1 · Δφ3``.
-    """
-    p = resolve_params(params)
-    lo, hi = p.lower, p.upper
-    return float(p.L1 * (math.sin(hi[1]) - math.sin(lo[1])) * (hi[0] - lo[0]) * (hi[2] - lo[2]))
-
-
-def contains(points: Any, params: Params | None = None, *, tol: float = 1e-9) -> Any:
-    """Whether the hybrid robot's tool point can reach ``points`` within the joint limits (exact IK).
-
-    The tool point fixes φ1, φ2, φ3 (φ4, φ5 only turn the tool), so membership is decided by
-    :func:`hybrid5dof.kinematics.inverse_position` and the φ1..φ3 limits widened by ``tol``
-    (absorbs rounding of points computed on the boundary).
-
-    Args:
-        points: points in the base frame [m], shape (3,) or (N, 3).
-        params: parameter set (reference when ``None``).
-        tol: slack on the joint limits [m or rad], ≥ 0.
-
-    Returns:
-        A bool, or a bool array of shape (N,).
-    """
-    p = resolve_params(params)
-    slack = as_finite_float(tol, "tol")
-    if slack < 0.0:
-        raise InvalidInput(f"tol must be ≥ 0, got {tol!r}")
-    pts, batched = as_batch(points, 3, "points")
-    q, solvable = inverse_position(pts, 0.0, 0.0, p, within_limits=False)
-    with np.errstate(invalid="ignore"):
-        inside = np.all((q[:, :3] >= p.lower[:3] - slack) & (q[:, :3] <= p.upper[:3] + slack), axis=1)
-    result = np.asarray(solvable) & inside
-    return result if batched else bool(result[0])
 
 
 def cross_section(points: Any, axis: str | int, value: float, thickness: float) -> Array:

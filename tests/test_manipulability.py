@@ -20,12 +20,11 @@ from hypothesis import given
 
 from hybrid5dof import InvalidInput, Robot
 from hybrid5dof.errors import SingularConfiguration
+from hybrid5dof.machines.hybrid5dof.singularity import actuator_map_condition, singularity_distance
 from hybrid5dof.manipulability import (
-    actuator_map_condition,
     condition_number,
     manipulability,
     manipulability_profile,
-    singularity_distance,
     smallest_singular_value,
 )
 

@@ -20,17 +20,8 @@ import pytest
 
 from hybrid5dof import InvalidInput, ModelError, Robot
 from hybrid5dof.cli import main as cli_main
-from hybrid5dof.workspace import (
-    REPORT_GRID,
-    contains,
-    cross_section,
-    exact_volume,
-    grid_axes,
-    joint_samples,
-    sample_workspace,
-    volume,
-    voxel_count,
-)
+from hybrid5dof.machines.hybrid5dof.workspace import REPORT_GRID, contains, exact_volume, sample_workspace
+from hybrid5dof.workspace import cross_section, grid_axes, joint_samples, volume, voxel_count
 from hybrid5dof.workspace_plot import plot_workspace
 
 
@@ -116,7 +107,7 @@ def test_generic_robot_uses_pinocchio_fk():
     assert cloud.method == "pinocchio"
     assert np.all((q >= arm.q_lower) & (q <= arm.q_upper))
     assert np.allclose(cloud.points, [arm.fk(qi).translation for qi in q], atol=1e-12)
-    with pytest.raises(ModelError, match=r"method='closed_form' needs the hybrid robot"):
+    with pytest.raises(ModelError, match=r"method='closed_form' needs a machine with closed-form tool points"):
         sample_workspace(arm, samples=10, method="closed_form")
 
 

@@ -141,8 +141,9 @@ class IndependentJointPID(Controller):
         """The plant this controller drives: ``robot`` with the motor rotors on its joints.
 
         A copy of ``robot``'s model with ``G² J`` added to its armature and a friction with
-        ``G² b`` added to its viscous coefficients (its Coulomb friction kept); for the hybrid
-        robot its ``params`` get the same additions (:meth:`plant_params`). ``robot`` itself is
+        ``G² b`` added to its viscous coefficients (its Coulomb friction kept); the robot's machine
+        gets the same additions (``robot.machine.with_rotors``: the hybrid robot's ``params``, as
+        :meth:`plant_params`). ``robot`` itself is
         returned when it already carries at least the rotors on every joint (e.g. a plant built
         by this method), so calling it twice does not add them twice.
 
@@ -150,6 +151,7 @@ class IndependentJointPID(Controller):
             robot: a :class:`hybrid5dof.Robot` with ``nv`` joints.
         """
         from ..dynamics import JointFriction
+        from ..machine import hooks_of
         from ..robot import Robot
 
         armature, viscous, missing = self._has_rotors(robot)
@@ -157,10 +159,10 @@ class IndependentJointPID(Controller):
             return robot
         model = robot.model.copy()
         model.armature = armature + self.armature
-        params = None if robot.params is None else self.plant_params(robot.params)
+        machine, params = hooks_of(robot).with_rotors(self.armature, self.viscous_friction)
         # the same robot otherwise: limits, machine hooks and parameters (with the rotors) carried over
         plant = Robot(model, robot.tool_frame, visual_model=robot.visual_model, collision_model=robot.collision_model,
-                      lower=robot.q_lower, upper=robot.q_upper, machine=getattr(robot, "machine", None),
+                      lower=robot.q_lower, upper=robot.q_upper, machine=machine,
                       params=params, name=f"{robot.name} + motor rotors")
         friction = robot.friction
         plant.friction = JointFriction(viscous + self.viscous_friction, friction.coulomb, friction.velocity_scale)

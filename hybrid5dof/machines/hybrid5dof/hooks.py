@@ -187,10 +187,20 @@ class HybridHooks(MachineHooks):
                                 f"{f['peak_screw_force'][j]:>30.4g}")
         return extras
 
+    def with_rotors(self, armature: Array, viscous: Array) -> tuple[HybridHooks, Params]:
+        """The machine with the rotors in its parameters (``rotor_inertia`` += armature, ``viscous_friction`` +=
+        viscous), so its closed-loop model and compiled loop see the plant the joint PID drives."""
+        p = self.params
+        rotated = p.replace(
+            rotor_inertia=tuple(float(x) for x in np.asarray(p.rotor_inertia) + armature),
+            viscous_friction=tuple(float(x) for x in np.asarray(p.viscous_friction) + viscous),
+        )
+        return HybridHooks(rotated), rotated
+
     # -- display and closed loop ---------------------------------------------------------
     def display(self) -> Display:
         """The whole machine's tree (gantry, screws, nuts, blocks, swing rod, …) with both loops closed."""
-        from .serial import build_full_model
+        from .full_model import build_full_model
 
         model, visual, _, _ = build_full_model(self.params)
         return Display(model, visual, lambda q: tree_configuration(q, self.params))

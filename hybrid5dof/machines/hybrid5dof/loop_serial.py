@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from ...dynamics import JointFriction, fast_pair, fast_triple, fast_vector, singular_pivot, spread_configurations
 from ...errors import InvalidParameters
+from .full_model import serial_chain
 from .loop_dynamics import LoopModel
 from .loop_kinematics import (
     check_not_singular,
@@ -25,7 +26,6 @@ from .loop_kinematics import (
     serial_velocity_map_rate,
 )
 from .params import JOINT_NAMES, Params
-from .serial import load
 
 __all__ = ["SerialLoopDynamics", "check_serial_mass_matrix"]
 
@@ -83,7 +83,7 @@ class SerialLoopDynamics:
 
         Its inertias lack the nuts, blocks and sliders; use this object's methods for dynamics.
         """
-        return load(self.params).model
+        return serial_chain(self.params).model
 
     # -- helpers -------------------------------------------------------------------------
     @staticmethod

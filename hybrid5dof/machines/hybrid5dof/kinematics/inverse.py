@@ -16,7 +16,7 @@ from typing import Any, Literal, overload
 import numpy as np
 from numpy.typing import NDArray
 
-from ...._checks import as_finite_float, as_matrix, as_vector
+from ...._checks import as_finite_float, as_vector, check_rigid_transform
 from ....errors import Hybrid5dofError, InvalidInput, UnreachablePose
 from .._resolve import resolve_params
 from ..params import JOINT_NAMES, Params
@@ -48,35 +48,6 @@ class ApproximateIK:
     solutions: list[Array]
     residual_angle: float
     reachable_T: Array
-
-
-def check_rigid_transform(T: Any, tol: float = 1e-9, name: str = "T") -> Array:
-    """Return ``T`` as a float 4×4 rigid transform or raise :class:`InvalidInput`.
-
-    Args:
-        T: homogeneous transform, shape (4, 4); a ``pinocchio.SE3`` is accepted too.
-        tol: tolerance on orthonormality, det R = 1 and the last row [0, 0, 0, 1].
-        name: the argument's name in error messages.
-    """
-    if hasattr(T, "homogeneous"):
-        T = T.homogeneous
-    T = as_matrix(T, (4, 4), name)
-    R = T[:3, :3]
-    if np.max(np.abs(T[3] - [0.0, 0.0, 0.0, 1.0])) > tol:
-        raise InvalidInput(
-            f"{name} is not a homogeneous transform: its last row is {T[3].tolist()}, expected [0, 0, 0, 1]"
-        )
-    orthogonality = float(np.max(np.abs(R.T @ R - np.eye(3))))
-    if orthogonality > tol:
-        raise InvalidInput(
-            f"{name}'s rotation block is not orthonormal: max |RᵀR − I| = {orthogonality:.3g} > {tol:.3g}"
-        )
-    det = float(np.linalg.det(R))
-    if abs(det - 1.0) > tol:
-        raise InvalidInput(
-            f"{name}'s rotation block has det = {det:.6g}; a rotation needs det = +1 (reflections refused)"
-        )
-    return T
 
 
 def _wrap(angle: float) -> float:

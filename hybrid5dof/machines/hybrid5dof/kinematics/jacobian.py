@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from ...._checks import as_batch, as_finite_float, as_vector
 from ....errors import InvalidInput, UnreachablePose
+from ....manipulability import JACOBIAN_PARTS
 from .._resolve import resolve_params
 from ..params import Params
 from .forward import _R, forward
@@ -37,8 +38,8 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-#: Row selections accepted by ``rows=`` of :func:`joint_accelerations_from_task`.
-TASK_ROWS = {"full": slice(0, 6), "linear": slice(0, 3), "angular": slice(3, 6)}
+#: Row selections accepted by ``rows=`` of :func:`joint_accelerations_from_task` (the generic Jacobian parts).
+TASK_ROWS = JACOBIAN_PARTS
 
 
 def _base(qs: Array, params: Params) -> Array:
