@@ -59,9 +59,9 @@ def plot_limits(times: Any, profiles: dict[str, Any], retimed: Any, path: Path) 
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Retime ``args.trajectory``; the JSON-able report (and the files with ``--out``)."""
     from ..machines.hybrid5dof.retime import limit_profiles, limit_utilisation, retime_machine
+    from ..machines.hybrid5dof.scenarios import build_trajectory
     from ..machines.hybrid5dof.serial import load
     from ..retime import save_retimed
-    from .simulate import build_trajectory
 
     if args.grid < 10:
         raise InvalidInput(f"--grid must be ≥ 10 path points, got {args.grid!r}")
@@ -105,7 +105,7 @@ def _run(args: argparse.Namespace) -> int:
 
 def register(subparsers: Any) -> None:
     """Add the ``retime`` command."""
-    from .simulate import TRAJECTORIES
+    from ..machines.hybrid5dof.scenarios import TRAJECTORIES
 
     parser = subparsers.add_parser("retime", help="time-optimal retiming (TOPP-RA) within joint and drive limits")
     parser.add_argument("--trajectory", choices=TRAJECTORIES, default="saddle")

@@ -21,9 +21,9 @@ __all__ = ["register", "run"]
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Size the drives for ``args.trajectory`` (retimed first with ``--retime``); write the PNG to ``--out``."""
+    from ..machines.hybrid5dof.scenarios import build_trajectory
     from ..machines.hybrid5dof.serial import load
     from ..machines.hybrid5dof.sizing import plot_torque_speed, size
-    from .simulate import build_trajectory
 
     if not args.dt > 0.0:
         raise InvalidInput(f"--dt must be > 0 s, got {args.dt!r}")
@@ -59,7 +59,7 @@ def _run(args: argparse.Namespace) -> int:
 
 def register(subparsers: Any) -> None:
     """Add the ``size`` command."""
-    from .simulate import TRAJECTORIES
+    from ..machines.hybrid5dof.scenarios import TRAJECTORIES
 
     parser = subparsers.add_parser("size", help="drive sizing: peak/RMS loads, speeds, power, energy, utilisation")
     parser.add_argument("--trajectory", choices=TRAJECTORIES, default="saddle")
