@@ -163,3 +163,18 @@ def test_bad_retime_arguments_are_refused(saddle):
         retime(saddle, velocity_limits=[1.0] * 4, acceleration_limits=[1.0] * 5)
     with pytest.raises(InvalidInput, match="grid_points"):
         retime(saddle, velocity_limits=[1.0] * 5, acceleration_limits=[1.0] * 5, grid_points=3)
+
+
+def test_feasibility_reports_the_drive_ratios_before_and_after_retiming(saddle, retimed):
+    from hybrid5dof import feasibility
+    from hybrid5dof.machines.hybrid5dof.serial import load
+
+    robot = load()
+    before = feasibility.check(robot, saddle, dt=0.01).to_dict()["drive_ratios"]
+    after = feasibility.check(robot, retimed[0], dt=0.01).to_dict()["drive_ratios"]
+    assert before["motors"] == ["X1", "X2", "phi3", "phi4", "phi5"]
+    assert max(before["worst"]) > 3.0  # the ram: 3.7× its continuous torque
+    assert max(before["speed"]) > 2.0  # the nuts: 4 m/s against 1.875 m/s
+    assert max(after["speed"] + after["current"] + after["voltage"] + after["screw_force"]) <= 1.0
+    text = feasibility.check(robot, saddle, dt=0.01).summary()
+    assert "rms_torque" in text and "phi3" in text
