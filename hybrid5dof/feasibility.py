@@ -220,8 +220,9 @@ class _Collector:
 def _tool_acceleration(robot: Robot, trajectory: Trajectory, times: Array, q: Array, v: Array,
                        a: Array) -> tuple[Array, Array]:
     """Tool-point speed and acceleration magnitudes (N,): analytic for Cartesian paths, else Pinocchio."""
-    if callable(getattr(trajectory, "task", None)):  # a task-space path: its own analytic tool motion
-        task = trajectory.task(times)
+    task_of = getattr(trajectory, "task", None)
+    if callable(task_of):  # a task-space path: its own analytic tool motion
+        task = task_of(times)
         return np.linalg.norm(task.v, axis=1), np.linalg.norm(task.a, axis=1)
     model, data, frame = robot.model, robot.model.createData(), robot.tool_frame_id
     speed, accel = np.empty(times.size), np.empty(times.size)

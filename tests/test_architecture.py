@@ -101,16 +101,21 @@ def test_no_generic_module_imports_a_machine():
     assert {name: found for name, found in offenders.items() if found} == {}
 
 
-def _params_reads(name: str) -> list[int]:
-    """Lines where ``name`` reads an attribute ``params`` or asks ``getattr(x, "params")``."""
+def _params_reads_in(tree: ast.AST) -> list[int]:
+    """Lines where ``tree`` reads an attribute ``params`` or asks ``getattr/hasattr(x, "params")``."""
     lines = []
-    for node in ast.walk(_tree(name)):
-        if isinstance(node, ast.Attribute) and node.attr == "params" and isinstance(node.ctx, ast.Load):
+    for node in ast.walk(tree):
+        reads = isinstance(node, ast.Attribute) and node.attr == "params" and isinstance(node.ctx, ast.Load)
+        asks = (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                and node.func.id in ("getattr", "hasattr") and len(node.args) >= 2
+                and isinstance(node.args[1], ast.Constant) and node.args[1].value == "params")
+        if reads or asks:
             lines.append(node.lineno)
-        elif (isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in ("getattr", "hasattr")
-              and len(node.args) >= 2 and isinstance(node.args[1], ast.Constant) and node.args[1].value == "params"):
-            lines.append(node.lineno)
-    return lines
+    return sorted(lines)
+
+
+def _params_reads(name: str) -> list[int]:
+    return _params_reads_in(_tree(name))
 
 
 #: ``.params`` reads that are not a robot's, with the reason.
@@ -123,10 +128,12 @@ def test_no_generic_module_asks_for_a_robot_s_params():
     assert found == {}
 
 
-def test_the_params_scan_catches_the_old_identity_test():
-    tree = ast.parse("def f(robot):\n    if getattr(robot, 'params', None) is not None and robot.params.L3:\n        pass\n")
-    hits = [n for n in ast.walk(tree) if isinstance(n, ast.Attribute) and n.attr == "params"]
-    assert len(hits) == 1  # and getattr(..., "params") is caught by the Call branch of _params_reads
+def test_the_params_scan_catches_the_old_identity_tests():
+    source = ("def f(robot):\n"
+              "    if getattr(robot, 'params', None) is not None:\n"
+              "        return robot.params.L3\n"
+              "    robot.params = None\n")  # a store is not a read
+    assert _params_reads_in(ast.parse(source)) == [2, 3]
 
 
 def _cycles() -> list[list[str]]:

@@ -153,20 +153,29 @@ def test_a_plant_without_forward_dynamics_is_refused(robot):
         simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), 1e-3, duration=0.01, plant=Bare())
 
 
-def test_a_custom_machine_plugs_in_through_its_hooks():
-    """The worked example of CONTRIBUTING.md: a machine adds one channel, no generic module is edited."""
+def test_a_custom_machine_plugs_in_through_its_hooks(tmp_path):
+    """The worked example of CONTRIBUTING.md: a machine adds a channel, no generic module is edited."""
+    import csv
 
-    class Doubled(MachineHooks):
-        name = "doubled"
+    import pinocchio as pin
+
+    from hybrid5dof.machine import Channel
+
+    class DiscHooks(MachineHooks):
+        name = "disc"
 
         def history_channels(self, q, v, tau):
-            from hybrid5dof.machine import Channel
+            return {"P": Channel(tau * v, ("P1",), "W", "other", "joint power", summary_key="peak_power_W")}
 
-            return {"P": Channel(2.0 * tau, ("P1",), "W", "effort", "twice the effort", summary_key="peak_P")}
-
-    disc = one_joint_robot(1e-3)
-    disc.machine = Doubled()
-    history = simulate(disc, trajectory.quintic([0.0], [1.0], 1.0), control.ComputedTorque(disc), 1e-3)
-    np.testing.assert_array_equal(history.channel("P"), 2.0 * history.tau)
-    assert history.summary()["peak_P"] == [pytest.approx(2.0 * np.max(np.abs(history.tau)))]
-    assert history.metadata["machine"] == "doubled"
+    model = pin.Model()
+    joint = model.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "turn")
+    model.appendBodyToJoint(joint, pin.Inertia(1.0, np.zeros(3), np.diag([0.003, 0.003, 0.005])), pin.SE3.Identity())
+    model.addFrame(pin.Frame("tool", joint, pin.SE3(np.eye(3), np.array([0.1, 0, 0])), pin.FrameType.OP_FRAME))
+    disc = hybrid5dof.Robot(model, "tool", lower=[-7.0], upper=[7.0], machine=DiscHooks(), name="disc")
+    history = simulate(disc, trajectory.quintic([0.0], [3.0], 1.0), control.ComputedTorque(disc), 1e-3)
+    # power by hand: the quintic's q̇ and the exact inertia 0.005 kg·m² of the disc (no gravity about z)
+    np.testing.assert_allclose(history.channel("P")[:, 0], 0.005 * history.qdd[:, 0] * history.qd[:, 0], atol=1e-9)
+    assert history.summary()["peak_power_W"] == [pytest.approx(np.max(np.abs(history.tau * history.qd)))]
+    assert history.metadata["machine"] == "disc"
+    with history.to_csv(tmp_path / "h.csv").open() as handle:
+        assert "P1 [W]" in next(csv.reader(handle))
