@@ -20,6 +20,17 @@ DIRECTORY_COMMANDS = {
     "simulate": ["simulate", "--duration", "0.01", "--no-progress"],
     "demo": ["demo", "--no-progress"],
     "pid-step": ["pid-step"],
+    "size": ["size"],
+    "retime": ["retime", "--trajectory", "saddle"],
+}
+
+#: The commands that write one file, with the flag naming it (last) and the file's suffix.
+FILE_COMMANDS = {
+    "workspace": (["workspace", "--samples", "1000", "--out"], ".png"),
+    "equations": (["equations", "--out"], ".txt"),
+    "study --out": (["study", "monte-carlo", "--samples", "2", "--duration", "0.05", "--out"], ".csv"),
+    "study --plot": (["study", "monte-carlo", "--samples", "2", "--duration", "0.05", "--plot"], ".png"),
+    "simulate --html": (["simulate", "--duration", "0.01", "--no-progress", "--html"], ".html"),
 }
 
 
@@ -84,23 +95,16 @@ def _bad_files(tmp_path: Path, suffix: str) -> dict[str, tuple[Path, str]]:
 
 
 @pytest.mark.parametrize("case", ["missing parent", "under a file", "a directory"])
-def test_workspace_plot_path_is_checked_before_the_sampling(tmp_path, capsys, monkeypatch, case):
+@pytest.mark.parametrize("command", list(FILE_COMMANDS))
+def test_an_output_file_path_is_checked_before_any_work(tmp_path, capsys, monkeypatch, command, case):
     _forbid_sampling(monkeypatch)
-    path, reason = _bad_files(tmp_path, ".png")[case]
-    assert main(["workspace", "--samples", "1000", "--out", str(path)]) == 2
-    line = _one_line_error(capsys, "workspace")
-    assert reason in line and str(path) in line
-    assert not (tmp_path / "missing").exists()
-
-
-@pytest.mark.parametrize("case", ["missing parent", "under a file", "a directory"])
-def test_simulate_html_path_is_checked_before_the_run(tmp_path, capsys, case):
-    path, reason = _bad_files(tmp_path, ".html")[case]
-    code = main(["simulate", "--duration", "0.01", "--no-progress", "--out", str(tmp_path / "run"),
-                 "--html", str(path)])
-    assert code == 2
-    line = _one_line_error(capsys, "simulate")
-    assert reason in line and str(path) in line and "--html" in line
+    argv, suffix = FILE_COMMANDS[command]
+    path, reason = _bad_files(tmp_path, suffix)[case]
+    extra = ["--out", str(tmp_path / "run")] if command == "simulate --html" else []
+    assert main([*argv, str(path), *extra]) == 2
+    line = _one_line_error(capsys, argv[0])
+    assert reason in line and str(path) in line and argv[-1] in line
+    assert not (tmp_path / "missing").exists()  # a file's missing directory is never created
     assert not (tmp_path / "run" / "history.csv").exists()  # refused before the simulation
 
 

@@ -4,21 +4,23 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 from typing import Any
 
 __all__ = ["register"]
 
 
 def _run(args: argparse.Namespace) -> int:
+    from .._io import output_file, write_text
     from ..machines.hybrid5dof.symbolic.document import equations_document
 
+    if args.out is not None:
+        output_file(args.out, "the document --out")  # before the minute of sympy: its directory must exist
     print("hybrid5dof: deriving and simplifying the equations (sympy, up to a minute)…", file=sys.stderr)
     text = equations_document(args.format, simplify=not args.no_simplify)
     if args.out is None:
         sys.stdout.write(text)
     else:
-        Path(args.out).write_text(text, encoding="utf-8")
+        write_text(args.out, text, "the document --out")
         print(f"wrote {args.out} ({len(text):,} characters)", file=sys.stderr)
     return 0
 

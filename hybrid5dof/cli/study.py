@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from .._io import output_dir, output_file
 from ..errors import InvalidInput
 
 __all__ = ["parse_param", "register", "summarise"]
@@ -65,6 +66,15 @@ def _check_out(args: argparse.Namespace) -> None:
     for flag, value, suffixes in (("--out", args.out, (".parquet", ".pq", ".csv")), ("--plot", args.plot, (".png",))):
         if value is not None and not value.lower().endswith(suffixes):
             raise InvalidInput(f"{flag} {value!r} must end in {' or '.join(suffixes)}")
+    # the output rule (hybrid5dof._io), before any point runs: a CSV file or a PNG goes into an existing
+    # directory; a Parquet dataset is a directory, created with its parents
+    if args.out is not None:
+        if args.out.lower().endswith(".csv"):
+            output_file(args.out, "the results --out")
+        else:
+            output_dir(args.out, "the results dataset --out")
+    if args.plot is not None:
+        output_file(args.plot, "the plot --plot")
 
 
 def _mm(value: float) -> str:

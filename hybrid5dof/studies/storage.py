@@ -18,6 +18,7 @@ from typing import Any
 
 import pandas as pd
 
+from .._io import writing
 from ..errors import InvalidInput
 
 __all__ = ["CsvStore", "ParquetStore", "open_store", "read_results"]
@@ -90,8 +91,8 @@ class CsvStore:
         """Append ``rows`` (rewriting the file once if they bring new columns); returns the path."""
         new = pd.DataFrame.from_records(rows)
         if not self.path.is_file() or self.path.stat().st_size == 0:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            new.to_csv(self.path, index=False)
+            with writing(self.path, "the results CSV"):  # into an existing directory (hybrid5dof._io)
+                new.to_csv(self.path, index=False)
             return self.path
         header = list(pd.read_csv(self.path, nrows=0).columns)
         if set(new.columns) <= set(header):
