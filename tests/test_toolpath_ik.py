@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 import hybrid5dof
 from hybrid5dof import feasibility
@@ -13,7 +15,7 @@ from hybrid5dof.errors import UnreachablePose
 from hybrid5dof.machines.hybrid5dof.paths5x import dome_raster, saddle_normal
 from hybrid5dof.machines.hybrid5dof.toolpath_check import pole_report
 from hybrid5dof.machines.hybrid5dof.toolpath_ik import ToolPathTrajectory
-from hybrid5dof.toolpath import MotionLimits, PartFrame, parse_apt
+from hybrid5dof.toolpath import MotionLimits, PartFrame, ProgramError, parse_apt
 
 ORIGIN = np.array([0.0, -1.4, -1.6])
 # tilts from the pole, crosses it while moving, leaves it in another direction (a φ4-only turn), ...
@@ -189,3 +191,35 @@ def test_saddle_with_the_tool_normal_is_feasible(robot):
     np.testing.assert_allclose(tip[:, 2], -(x * x / 0.15 - (y + 1) ** 2 / 0.2) / 4 - 2, atol=1e-9)
     normal = np.column_stack([-x / 0.3, (y + 1) / 0.4, -np.ones_like(x)])
     assert _angle(axis, normal / np.linalg.norm(normal, axis=1)[:, None]).max() <= 1e-9
+
+
+_TILT = st.floats(0.0, 1.2)
+_AZIMUTH = st.floats(-math.pi, math.pi)
+_OFFSET = st.floats(-0.1, 0.1)
+
+
+@settings(max_examples=25)
+@given(st.lists(st.tuples(_OFFSET, _OFFSET, _OFFSET, _TILT, _AZIMUTH), min_size=2, max_size=4),
+       st.sampled_from([1, -1]))
+def test_random_programs_are_reproduced_by_the_fk(robot, points, branch):
+    """Any reachable 5-axis program: FK of the reference hits every point and axis, with no jump."""
+    lines = ["MULTAX/ON", "FEDRAT/6000,MMPM"]
+    for x, y, z, tilt, azimuth in points:
+        ijk = (math.sin(tilt) * math.cos(azimuth), math.sin(tilt) * math.sin(azimuth), math.cos(tilt))
+        lines.append(f"GOTO/{x * 1e3:.6f},{y * 1e3:.6f},{z * 1e3:.6f},{ijk[0]:.12f},{ijk[1]:.12f},{ijk[2]:.12f}")
+    try:
+        path = parse_apt("\n".join(lines))
+    except ProgramError:  # coincident points: no motion, or a 180° axis flip
+        assume(False)
+    traj = ToolPathTrajectory(path.timed(PartFrame(ORIGIN)), branch=branch)
+    times = np.array([0.0] + [p.end for p in traj.motion.pieces if p.kind != "dwell"])
+    tip, axis = _fk(robot, traj.joint(times).q)
+    np.testing.assert_allclose(tip, path.points + ORIGIN, atol=1e-9, rtol=0)
+    assert _angle(axis, path.axes).max() <= 1e-9
+    # continuous: a large step between 2 ms samples (a fast φ4 swing near the pole) splits into
+    # small ones when resampled 1000 times finer; a jump would stay one step
+    t = traj.times(2e-3)
+    q = traj.joint(t).q
+    for i in np.flatnonzero(np.abs(np.diff(q, axis=0)).max(axis=1) > 0.05)[:3]:
+        fine = traj.joint(np.linspace(t[i], t[i + 1], 1001)).q
+        assert np.abs(np.diff(fine, axis=0)).max() < 0.05 * np.abs(q[i + 1] - q[i]).max() + 1e-9

@@ -127,7 +127,6 @@ class ToolPathTrajectory(Trajectory):
 
     def _plan(self, motion: ToolMotionPath) -> tuple[list[PiecePlan], dict[int, float]]:
         pieces = motion.pieces
-        self.motion_for_plan = motion
         plans: list[PiecePlan] = []
         dwells: dict[int, float] = {}
         psi_prev, phi5_prev = self._psi_ref, 0.0
@@ -156,15 +155,15 @@ class ToolPathTrajectory(Trajectory):
                 psi_prev = leave[0]
             plan = plan_piece(piece, psi_prev, phi5_prev)
             if plan.kind == "hold" and not isinstance(piece.geometry, Hold):
-                plan = self._hold_phi4(piece, plan)
+                plan = self._hold_phi4(motion, piece, plan)
             plans.append(plan)
             psi_prev, phi5_prev = plan.psi_end, plan.phi5_end
         return plans, dwells
 
-    def _hold_phi4(self, piece: Any, plan: PiecePlan) -> PiecePlan:
+    def _hold_phi4(self, motion: ToolMotionPath, piece: Any, plan: PiecePlan) -> PiecePlan:
         """At the pole φ4 is free: keep it still while the tip moves (ψ = φ2 + φ4 follows φ2)."""
         ends = np.array([piece.start, piece.end])
-        phi2 = joint_from_task(self._task_of(self.motion_for_plan, ends), ends, 0.0, 0.0, self.params).q[:, 1]
+        phi2 = joint_from_task(self._task_of(motion, ends), ends, 0.0, 0.0, self.params).q[:, 1]
         phi4 = plan.psi_start - float(phi2[0])
         return PiecePlan("hold", plan.psi_start, float(phi2[1]) + phi4, plan.phi5_start, plan.phi5_end, phi4=phi4)
 
@@ -188,20 +187,26 @@ class ToolPathTrajectory(Trajectory):
         best_phi5[pole] = unwrap_near(0.0, ref_phi5[pole])
         return best_psi, best_phi5
 
-    def _stencil(self, k: int, u: float) -> tuple[float, float, float, float, float]:
-        """ψ, Ψ', Ψ'', Φ5', Φ5'' at ``u`` from a cubic through four closed-form samples (near the pole)."""
+    def _stencil(self, k: int, u: Array) -> tuple[Array, Array, Array, Array, Array]:
+        """ψ, Ψ', Ψ'', Φ5', Φ5'' at parameters ``u`` (M,) from cubics through four closed-form samples each.
+
+        The samples lie ±1, ±2 steps h away, h = 1e-4 rad of axis travel; where the axis does not
+        move with u (|da/du| < 1e-12) the rates are 0 and ψ is the closed form.
+        """
         piece, plan = self.motion.pieces[k], self.plans[k]
-        speed = float(np.linalg.norm(piece.geometry.at(np.array([u])).daxis[0]))
-        if speed < 1e-12:
-            psi, _ = self._closed_form(plan, np.array([u]), piece.geometry.at(np.array([u])).axis)
-            return float(psi[0]), 0.0, 0.0, 0.0, 0.0
-        h = _STENCIL_TRAVEL / speed
+        here = piece.geometry.at(u)
+        speed = np.linalg.norm(here.daxis, axis=1)
+        still = speed < 1e-12
+        h = _STENCIL_TRAVEL / np.where(still, 1.0, speed)
         offsets = np.array([-2.0, -1.0, 1.0, 2.0])
-        us = u + offsets * h
-        psi, phi5 = self._closed_form(plan, us, piece.geometry.at(us).axis)
-        vander = np.vander(offsets, 4, increasing=True)
-        c_psi, c_phi5 = np.linalg.solve(vander, psi), np.linalg.solve(vander, phi5)
-        return float(c_psi[0]), c_psi[1] / h, 2.0 * c_psi[2] / h**2, c_phi5[1] / h, 2.0 * c_phi5[2] / h**2
+        us = (u[:, None] + offsets[None, :] * h[:, None]).reshape(-1)
+        psi, phi5 = (values.reshape(-1, 4) for values in self._closed_form(plan, us, piece.geometry.at(us).axis))
+        inverse = np.linalg.inv(np.vander(offsets, 4, increasing=True))  # cubic coefficients = V⁻¹ y
+        c_psi, c_phi5 = psi @ inverse.T, phi5 @ inverse.T
+        value = np.where(still, self._closed_form(plan, u, here.axis)[0], c_psi[:, 0])
+        moving = (~still).astype(float)
+        return (value, moving * c_psi[:, 1] / h, moving * 2.0 * c_psi[:, 2] / h**2,
+                moving * c_phi5[:, 1] / h, moving * 2.0 * c_phi5[:, 2] / h**2)
 
     def _orientation(self, index: NDArray[np.intp], u: Array, ud: Array, udd: Array, sample: ToolMotion,
                      times: Array) -> tuple[Array, ...]:
@@ -225,12 +230,14 @@ class ToolPathTrajectory(Trajectory):
                 psi[mask], phi5[mask] = self._closed_form(plan, u[mask], axis)
                 rates = axis_rates(psi[mask], phi5[mask], sample.axis_rate[mask], sample.axis_acc[mask])
                 psi_d[mask], phi5_d[mask], psi_dd[mask], phi5_dd[mask] = rates
-                for i in np.flatnonzero(mask)[angle_from_pole(axis) < NEAR_POLE]:
-                    value, d1, d2, f1, f2 = self._stencil(int(k), float(u[i]))
-                    if angle_from_pole(sample.axis[i:i + 1])[0] < POLE:
-                        psi[i] = value
-                    psi_d[i], psi_dd[i] = d1 * ud[i], d2 * ud[i] ** 2 + d1 * udd[i]
-                    phi5_d[i], phi5_dd[i] = f1 * ud[i], f2 * ud[i] ** 2 + f1 * udd[i]
+                near = np.flatnonzero(mask)[angle_from_pole(axis) < NEAR_POLE]
+                if near.size:
+                    value, d1, d2, f1, f2 = self._stencil(int(k), u[near])
+                    at_pole = angle_from_pole(sample.axis[near]) < POLE
+                    psi[near[at_pole]] = value[at_pole]
+                    w, c = ud[near], udd[near]
+                    psi_d[near], psi_dd[near] = d1 * w, d2 * w**2 + d1 * c
+                    phi5_d[near], phi5_dd[near] = f1 * w, f2 * w**2 + f1 * c
         return psi, phi5, psi_d, phi5_d, psi_dd, phi5_dd
 
     def _joint(self, times: Array) -> JointSample:
