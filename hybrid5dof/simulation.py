@@ -152,6 +152,7 @@ def simulate(
     control_period: float | None = None,
     q0: Any = None,
     v0: Any = None,
+    initial_offset: Any = None,
     disturbance: Callable[[float, Array, Array], Any] | None = None,
     allow_limit_violations: bool = False,
     progress: bool = False,
@@ -175,14 +176,17 @@ def simulate(
             a :class:`hybrid5dof.Robot` is integrated by ABA on its model), or any dynamics object
             with ``forward_dynamics(q, v, tau)``, integrated by it (e.g.
             ``load_closed_loop().serial_model()``: the closed loop in serial coordinates); when
-            ``None``, ``controller.plant_for(robot)``: ``robot`` itself, or with the actuator dynamics the controller models (the joint PID's motor rotors, reflected
-            inertia ``G²J`` and damping ``G²b``). It must have the same joints and pass
+            ``None``, ``controller.plant_for(robot)``: ``robot`` itself, or with the actuator dynamics
+            the controller models (the joint PID's motor rotors, reflected inertia ``G²J`` and
+            damping ``G²b``). It must have the same joints and pass
             ``controller.check_plant`` (the joint PID refuses a plant without its rotors).
         closed_loop: integrate the plant's machine with its loops closed (its hooks'
             ``closed_loop_model()``; the hybrid's τ1, τ2 go to the screws as F1, F2 by virtual work).
         control_period: ``None`` for continuous control; ``Ts`` (a multiple of dt) [s] for a
             sampled controller with zero-order hold.
         q0, v0: initial state (nv,); the reference's ``q(0)``, ``q̇(0)`` by default.
+        initial_offset: ``Δq`` (nv,) [m or rad per joint] added to the start position (``q0``, or
+            the reference's ``q(0)``): the run starts off the path, e.g. to show a controller converging.
         disturbance: ``disturbance(t, q, v) -> tau_ext`` (nv,) [N or N·m] added to the plant.
         allow_limit_violations: run a trajectory that leaves the joint limits.
         progress: show a tqdm progress bar.
@@ -258,6 +262,8 @@ def simulate(
     ignored = check_window(robot, trajectory, q_ref, t, allow=allow_limit_violations)
 
     q_start = q_ref[0].copy() if q0 is None else robot.check_q(q0, "q0")
+    if initial_offset is not None:
+        q_start = q_start + robot.check_v(initial_offset, "initial_offset")
     v_start = qd_ref[0].copy() if v0 is None else robot.check_v(v0, "v0")
     compiled, backend_note = choose_backend(backend, robot, plant, controller, closed_loop=closed_loop,
                                             disturbance=disturbance)
@@ -294,9 +300,9 @@ def simulate(
     start = time.perf_counter()
     try:
         if model is None:
-            compiled.integrate(robot, plant, controller, integrator=integrator, closed_loop=closed_loop, hold_every=hold,
-                               dt=dt, n_steps=n_steps, threshold=threshold, q0=q_start, v0=v_start, x0=x0,
-                               q_rows=q_rows, qd_rows=qd_rows, qdd_rows=qdd_rows, record=record)
+            compiled.integrate(robot, plant, controller, integrator=integrator, closed_loop=closed_loop,
+                               hold_every=hold, dt=dt, n_steps=n_steps, threshold=threshold, q0=q_start,
+                               v0=v_start, x0=x0, q_rows=q_rows, qd_rows=qd_rows, qdd_rows=qdd_rows, record=record)
         else:
             integrate(model, law, y0, dt, n_steps, method=integrator, hold_every=hold,
                       threshold=threshold, record=record, on_progress=advance if bar is not None else None)
