@@ -126,6 +126,13 @@ def test_gcode_every_word_in_si():
     del inch
 
 
+def test_gcode_modal_lines_without_a_g_word():
+    # ISO 6983: a feed alone and coordinates alone keep the modal motion (gcodeparser alone drops both)
+    path = parse_gcode("G1 X1 F100\nF250\nY2\nG91\nX1 Y1\n")
+    np.testing.assert_allclose(path.points, [[0, 0, 0], [1e-3, 0, 0], [1e-3, 2e-3, 0], [2e-3, 3e-3, 0]], atol=1e-15)
+    assert [m.feed for m in path.moves] == pytest.approx([0.1 / 60, 0.25 / 60, 0.25 / 60])
+
+
 def test_gcode_fixed_tool_axis_and_reader(tmp_path):
     path = parse_gcode("G1 X1 F100\n", tool_axis=(0.0, 3.0, -4.0))
     np.testing.assert_allclose(path.moves[0].axis_start, [0, 0.6, -0.8])
