@@ -158,6 +158,13 @@ class History:
         """Number of integration steps (samples − 1)."""
         return int(self.t.shape[0] - 1)
 
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled (and copied) without its robot (a Pinocchio model with meshes): the tool poses are computed first."""
+        self._poses()
+        state = dict(self.__dict__)
+        state["robot"] = None
+        return state
+
     def _poses(self) -> Array:
         """The tool poses (N, 4, 4), computed from ``q`` through ``robot`` on first use."""
         poses = self.__dict__.get("_tool_pose")

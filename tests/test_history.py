@@ -170,3 +170,15 @@ def test_a_robot_without_machine_gets_its_tool_poses_from_pinocchio():
     for k in range(2):
         np.testing.assert_allclose(history.tool_pose[k], disc.fk(q[k]).homogeneous, atol=1e-12)
     assert history.channels == {}
+
+
+def test_a_pickled_history_keeps_its_poses_but_not_its_robot(robot):
+    import pickle
+
+    q = np.array([[0.1, 0.2, 0.3, 0.4, 0.5]])
+    zero = np.zeros_like(q)
+    history = History(t=np.array([0.0]), q=q, qd=zero, qdd=zero, tau=zero, q_ref=q, qd_ref=zero, qdd_ref=zero,
+                      robot=robot)
+    back = pickle.loads(pickle.dumps(history))
+    assert back.robot is None
+    np.testing.assert_allclose(back.tool_pose[0], robot.fk(q[0]).homogeneous, atol=1e-12)
