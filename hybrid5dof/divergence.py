@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .errors import SimulationDiverged
-from .machine import MachineHooks, hooks_of
+from .machine import hooks_of
 
 __all__ = ["first_invalid_row", "prefill", "region_error", "with_partial_history"]
 
@@ -61,11 +61,9 @@ def first_invalid_row(robot: Any, record: Any, threshold: float) -> tuple[int, s
     end = _first_bad_state(record, threshold)
     stop = record.q.shape[0] if end is None else end
     hooks = hooks_of(robot)
-    if type(hooks).leaves_valid_region is not MachineHooks.leaves_valid_region:
-        for k in range(stop):  # the hook takes one configuration; only machines that define it pay
-            reason = hooks.leaves_valid_region(record.q[k])
-            if reason is not None:
-                return k, f"it left the valid region of the {hooks.name} machine: {reason}"
+    outside = hooks.first_outside_valid_region(record.q[:stop]) if stop > 0 else None
+    if outside is not None:
+        return outside[0], f"it left the valid region of the {hooks.name} machine: {outside[1]}"
     if end is not None:
         return end, "the state became non-finite or exceeded the divergence threshold"
     return None

@@ -176,6 +176,20 @@ class MachineHooks:
         """Why configuration ``q`` (nq,) is outside the machine's valid region, or ``None`` inside it."""
         return None
 
+    def first_outside_valid_region(self, q: Array) -> tuple[int, str] | None:
+        """The first row of ``q`` (N, nq) outside the valid region and why, or ``None`` (all inside).
+
+        The default asks :meth:`leaves_valid_region` row by row; a machine whose region has a
+        vectorised test overrides it (``simulate`` scans every recorded sample).
+        """
+        if type(self).leaves_valid_region is MachineHooks.leaves_valid_region:
+            return None  # no region: nothing to scan
+        for k in range(q.shape[0]):
+            reason = self.leaves_valid_region(q[k])
+            if reason is not None:
+                return k, reason
+        return None
+
     def display(self) -> Display | None:
         """What the viewer draws: ``None`` for the robot's own model and visual geometry."""
         return None

@@ -84,3 +84,18 @@ def test_cli_reports_the_divergence_in_one_line_and_writes_the_run(tmp_path, cap
             rows = list(csv.reader(handle))
         assert len(rows) == samples + 1  # the header and one row per kept sample
         assert f"written to {tmp_path}/" in err
+
+
+@pytest.mark.parametrize("row", [0, 7, 49, None])
+def test_the_vectorised_region_scan_agrees_with_the_per_sample_hook(robot, row):
+    from hybrid5dof.machine import NO_HOOKS, MachineHooks, hooks_of
+
+    hooks = hooks_of(robot)
+    q = np.random.default_rng(3).uniform(-1.0, 1.0, (50, 5))
+    if row is not None:
+        q[row, 1] = math.radians(SINGULAR_DEG) * (-1 if row % 2 else 1)  # exactly on the refused bound
+        q[row + 1:, 1] = 2.0  # later rows far past it: the first one must be reported
+    found = hooks.first_outside_valid_region(q)
+    assert found == MachineHooks.first_outside_valid_region(hooks, q)  # the default: the per-sample hook
+    assert (found is None) if row is None else (found[0] == row and "phi2 = " in found[1])
+    assert NO_HOOKS.first_outside_valid_region(q) is None

@@ -123,6 +123,14 @@ class HybridHooks(MachineHooks):
         """Why ``q`` is at or past the parallel pair's singularity ``|φ2| ≥ SINGULAR_PHI2``, else ``None``."""
         return _singular(np.asarray(q, dtype=float))
 
+    def first_outside_valid_region(self, q: Array) -> tuple[int, str] | None:
+        """The first row of ``q`` (N, 5) at or past the singularity and why (vectorised), else ``None``."""
+        rows = np.flatnonzero(~(np.abs(q[:, 1]) < parallel.SINGULAR_PHI2))
+        if rows.size == 0:
+            return None
+        k = int(rows[0])
+        return k, _singular(q[k]) or f"phi2 = {float(q[k, 1])!r} rad is not a valid angle"
+
     # -- records -------------------------------------------------------------------------
     def history_channels(self, q: Array, v: Array, tau: Array) -> dict[str, Channel]:
         """``"X"``: nut positions X1, X2 [m]; ``"F"``: screw forces F1, F2 [N] of τ1, τ2 by virtual work."""
