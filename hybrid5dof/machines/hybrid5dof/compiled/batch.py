@@ -143,7 +143,7 @@ def simulate_batch(robot: Any, trajectory: Any, controller: Any, dt: float = 1e-
     x0 = np.asarray(controller.initial_state(q0, v0, JointSample(q_rows[0], qd_rows[0], qdd_rows[0])), dtype=float)
     pps, fps = _plant_rows(controller, list(plants), closed_loop)
     n = len(plants)
-    kernels = load_kernels()
+    kernels = load_kernels(batch=True)
     summaries = np.zeros((n, 4, 5))
     status = np.zeros((n, 3), dtype=np.int64)
     rows = (n, n_steps + 1, 5) if histories else (n, 1, 5)

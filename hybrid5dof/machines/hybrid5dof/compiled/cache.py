@@ -20,7 +20,8 @@ __all__ = ["cache_dir", "load_kernels"]
 
 _LOG = logging.getLogger("hybrid5dof.compiled")
 _HERE = Path(__file__).parent
-_loaded: ModuleType | None = None
+_loaded: set[str] = set()  # kernels compiled or loaded in this process
+_directory: list[Path] = []  # the cache directory this process uses
 
 
 def _writable(path: Path) -> bool:
@@ -53,33 +54,60 @@ def cache_dir() -> Path:
     return base
 
 
-def _cached(directory: Path) -> bool:
-    """Whether an index of the loop kernel is already on disk (then loading is quick)."""
-    return any(directory.rglob("kernels.integrate-*.nbi"))
+_SOURCES = ("kernels.py", "kernels_ids.py", "_generated.py")
 
 
-def load_kernels() -> ModuleType:
-    """The kernels module, compiled or loaded from the cache (once per process)."""
-    global _loaded
-    if _loaded is not None:
-        return _loaded
-    directory = cache_dir()
-    cold = not _cached(directory)
+def _drop_stale(directory: Path) -> None:
+    """Delete cached kernels compiled from other sources.
+
+    numba keys a cached function on its own file only: kernels.py's cache would survive a
+    regenerated ``_generated.py`` (whose code it inlines) and run the old closed forms.
+    """
+    import hashlib
+
+    digest = hashlib.sha256(b"".join((_HERE / name).read_bytes() for name in _SOURCES)).hexdigest()
+    stamp = directory / "hybrid5dof-kernels.sha256"
+    if stamp.exists() and stamp.read_text() == digest:
+        return
+    for pattern in ("kernels.*.nb[ic]", "_generated.*.nb[ic]"):
+        for path in directory.rglob(pattern):
+            path.unlink(missing_ok=True)
+    stamp.write_text(digest)
+
+
+def _cached(directory: Path, kernel: str) -> bool:
+    """Whether an index of ``kernel`` is already on disk (then loading is quick)."""
+    return any(directory.rglob(f"kernels.{kernel}-*.nbi"))
+
+
+def load_kernels(*, batch: bool = False) -> ModuleType:
+    """The kernels module, compiled or loaded from the cache (once per process; the batch kernel on request)."""
+    wanted = ("integrate", "integrate_batch") if batch else ("integrate",)
+    missing = [name for name in wanted if name not in _loaded]
+    directory = _directory[0] if _directory else cache_dir()  # before the kernels module: numba picks the
+    _directory[:] = [directory]  # cache locator when it decorates
+    from . import kernels
+
+    if not missing:
+        return kernels
+    if not _loaded:
+        _drop_stale(directory)
+    cold = [name for name in missing if not _cached(directory, name)]
     if cold:
-        message = f"hybrid5dof: compiling the simulation kernels (first use; cached in {directory})…"
+        message = (f"hybrid5dof: compiling the simulation kernels ({', '.join(cold)}; first use, about 15 s per "
+                   f"kernel; cached in {directory})…")
         _LOG.info(message)
         print(message, file=sys.stderr, flush=True)
     start = time.perf_counter()
-    from . import kernels
     from .warm import warm_up
 
-    warm_up(kernels)
+    warm_up(kernels, batch=batch)
     elapsed = time.perf_counter() - start
     if cold:
-        message = f"hybrid5dof: compiled the simulation kernels in {elapsed:.1f} s (later runs load them)"
+        message = f"hybrid5dof: compiled the simulation kernels in {elapsed:.1f} s (later runs load them from disk)"
         _LOG.info(message)
         print(message, file=sys.stderr, flush=True)
     else:
         _LOG.info("loaded the cached simulation kernels in %.2f s", elapsed)
-    _loaded = kernels
+    _loaded.update(missing)
     return kernels

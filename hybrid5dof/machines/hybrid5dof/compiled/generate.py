@@ -39,7 +39,7 @@ def _function(name: str, doc: str, args: list[str], exprs: list[Any], targets: l
     from sympy.printing.pycode import PythonCodePrinter
 
     printer = PythonCodePrinter({"fully_qualified_modules": True, "standard": "python3"})
-    replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), optimizations="basic")
+    replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"))
     used = set().union(*(e.free_symbols for e in reduced)) | set().union(*(e.free_symbols for _, e in replacements))
     lines = [f"def {name}({', '.join(args)}):", f'    """{doc}"""']
     for source, table in symbols.items():
@@ -78,7 +78,7 @@ def generate_source() -> str:
     gravity = [e.subs(zero_v) for e in bias]
     # the closed loop adds M_extra q̈ + C_extra q̇ (no potential: the nuts move horizontally)
     extra_m, extra_c = model.loop_extra, model.loop_coriolis_extra
-    loop_bias = [sp.expand(b + (extra_c * sp.Matrix(dq))[i]) for i, b in enumerate(bias)]
+    loop_bias = [b + (extra_c * sp.Matrix(dq))[i] for i, b in enumerate(bias)]
     m_exprs, m_targets = _matrix(model.M)
     lm_exprs, lm_targets = _matrix(model.M + extra_m)
     vec = [f"out[{i}]" for i in range(5)]

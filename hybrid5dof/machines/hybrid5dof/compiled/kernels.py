@@ -26,35 +26,15 @@ __all__ = ["COMPUTED_TORQUE", "JOINT_PID", "PD_GRAVITY", "SLIDING_MODE", "integr
 from .kernels_ids import COMPUTED_TORQUE, JOINT_PID, PD_GRAVITY, SLIDING_MODE
 
 _jit = njit(cache=True, error_model="numpy")
-_inline = njit(cache=True, error_model="numpy", inline="always")  # small helpers: no call, no array refcounts
 
-mass_matrix = _jit(gen.mass_matrix)
-bias = _jit(gen.bias)
+# the four closed forms the loop needs (each compiled function costs seconds of LLVM at the first run)
 rnea = _jit(gen.rnea)
 gravity = _jit(gen.gravity)
-loop_mass_matrix = _jit(gen.loop_mass_matrix)
-loop_bias = _jit(gen.loop_bias)
 mass_bias = _jit(gen.mass_bias)
 loop_mass_bias = _jit(gen.loop_mass_bias)
 
 
-@_inline
-def _mass(q, p, loop, out):  # type: ignore[no-untyped-def]
-    if loop:
-        loop_mass_matrix(q, p, out)
-    else:
-        mass_matrix(q, p, out)
-
-
-@_inline
-def _bias(q, v, p, loop, out):  # type: ignore[no-untyped-def]
-    if loop:
-        loop_bias(q, v, p, out)
-    else:
-        bias(q, v, p, out)
-
-
-@_inline
+@_jit
 def _mass_bias(q, v, p, loop, M, h):  # type: ignore[no-untyped-def]
     if loop:
         loop_mass_bias(q, v, p, M, h)
@@ -62,7 +42,7 @@ def _mass_bias(q, v, p, loop, M, h):  # type: ignore[no-untyped-def]
         mass_bias(q, v, p, M, h)
 
 
-@_inline
+@_jit
 def _friction(v, f, j):  # type: ignore[no-untyped-def]
     """Friction effort of joint j: f = [viscous (5), coulomb (5), v_s]."""
     if f[5 + j] == 0.0:  # no Coulomb part: skip the tanh
@@ -70,7 +50,7 @@ def _friction(v, f, j):  # type: ignore[no-untyped-def]
     return f[j] * v[j] + f[5 + j] * math.tanh(v[j] / f[10])
 
 
-@_inline
+@_jit
 def _solve(M, b, out, L, y):  # type: ignore[no-untyped-def]
     """out = M⁻¹ b for a symmetric positive definite 5×5 M (Cholesky into L, M untouched; y scratch)."""
     for j in range(5):
@@ -131,12 +111,13 @@ def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h
             s_var[j] = e_dot + cp[j] * e
             vr[j] = rqd[i, j] - cp[j] * e
             ar[j] = rqdd[i, j] - cp[j] * e_dot
-        _mass(q, pc, cloop, M)
         for j in range(5):  # C(q, v) vr by polarisation of h − g
             w1[j] = v[j] + vr[j]
             w2[j] = v[j] - vr[j]
-        _bias(q, w1, pc, cloop, w3)
-        _bias(q, w2, pc, cloop, w1)
+        _mass_bias(q, w2, pc, cloop, M, h)  # h(q, v − vr) (M is the same at both)
+        _mass_bias(q, w1, pc, cloop, M, w3)  # h(q, v + vr)
+        for j in range(5):
+            w1[j] = h[j]
         gravity(q, pc, w2)
         for j in range(5):
             w3[j] = 0.25 * (w3[j] - w1[j])
@@ -170,7 +151,7 @@ def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h
             tau[j] = gear * km * current
 
 
-@_inline
+@_jit
 def _plant(q, v, tau, pp, fp, ploop, acc, M, h, W, L, shared):  # type: ignore[no-untyped-def]
     """q̈ of the plant: M(q) q̈ = τ − τ_f(v) − h(q, v); ``shared``: M, h hold the plant's already."""
     if not shared:

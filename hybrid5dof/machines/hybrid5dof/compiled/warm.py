@@ -11,8 +11,8 @@ from .layout import parameter_vector
 __all__ = ["warm_up"]
 
 
-def warm_up(kernels: ModuleType) -> None:
-    """Call :func:`kernels.integrate` and :func:`kernels.integrate_batch` once on a tiny problem."""
+def warm_up(kernels: ModuleType, *, batch: bool = False) -> None:
+    """Call :func:`kernels.integrate` (and with ``batch`` :func:`kernels.integrate_batch`) on a tiny problem."""
     from ..params import REFERENCE
 
     p = parameter_vector(REFERENCE)
@@ -26,6 +26,8 @@ def warm_up(kernels: ModuleType) -> None:
     summary = np.empty((4, 5))
     kernels.integrate(0, cp, 0, x0, q0, v0, rows, rows, rows, p, friction, False, p, friction, False, 1e-3, 2, True,
                       0, 1e4, True, out, out, out, out, summary)
+    if not batch:
+        return
     status = np.zeros((1, 3), dtype=np.int64)
     full = np.empty((1, 3, 5))
     kernels.integrate_batch(0, cp, 0, x0, q0, v0, rows, rows, rows, p, friction, False, p[None, :], friction[None, :],

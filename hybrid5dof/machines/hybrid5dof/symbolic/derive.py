@@ -40,7 +40,8 @@ class SymbolicModel:
         q, dq, ddq: joint symbols (5 each). p: parameter symbols by name (``PARAMETER_NAMES``).
         links: ``ⁱ⁻¹T_i`` for i = 1..6 (the 6th: the fixed tool row).
         transforms: ``T0i`` for i = 1..5 and the tool ``T06`` (6 matrices 4×4).
-        jacobian_tool: the tool-frame Jacobian (6×5, rows [linear; angular], tool axes).
+        jacobian_tool: the tool-frame Jacobian (6×5, rows [linear; angular], tool axes); expanded, and
+            trig-simplified as ``jacobian_tool_simplified`` (``tool_pose_simplified`` for ``T06``).
         jacobian_base: the same in base axes (6×5).
         M, C, g: serial mass matrix (5×5, armature included), Coriolis matrix (5×5), gravity (5,).
         rnea: τ(q, q̇, q̈) (5,), armature included, no friction.
@@ -59,7 +60,7 @@ class SymbolicModel:
     def transforms(self) -> tuple[sp.Matrix, ...]:
         out, current = [], sp.eye(4)
         for T in self.links:
-            current = (current * T).applyfunc(sp.trigsimp)
+            current = (current * T).applyfunc(sp.expand)
             out.append(current)
         return tuple(out)
 
@@ -72,12 +73,22 @@ class SymbolicModel:
         omega5, vel5 = self.velocities[-1]
         R = self.links[-1][:3, :3].T  # ⁶₅R; the tool origin coincides with frame 5's
         twist = sp.Matrix.vstack(R * vel5, R * omega5)
-        return twist.jacobian(sp.Matrix(self.dq)).applyfunc(sp.trigsimp)
+        return twist.jacobian(sp.Matrix(self.dq)).applyfunc(sp.expand)
 
     @functools.cached_property
     def jacobian_base(self) -> sp.Matrix:
         R, J = self.transforms[-1][:3, :3], self.jacobian_tool
         return sp.Matrix.vstack(R * J[:3, :], R * J[3:, :]).applyfunc(sp.expand)
+
+    @functools.cached_property
+    def tool_pose_simplified(self) -> sp.Matrix:
+        """``T06`` trig-simplified (sums of angles combined; about a second): for documents."""
+        return self.transforms[-1].applyfunc(sp.trigsimp)
+
+    @functools.cached_property
+    def jacobian_tool_simplified(self) -> sp.Matrix:
+        """The tool-frame Jacobian trig-simplified: for documents."""
+        return self.jacobian_tool.applyfunc(sp.trigsimp)
 
     @functools.cached_property
     def M(self) -> sp.Matrix:

@@ -9,6 +9,7 @@ sympy; ``False`` skips the trig simplification: a few seconds, longer formulas).
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 __all__ = ["FORMATS", "equations_document"]
@@ -45,13 +46,15 @@ def _tidy(expr: Any, params: list[Any], simplify: bool) -> Any:
     return sp.Add(*[(sp.trigsimp(c) if simplify else c) * k for k, c in terms.items()])
 
 
+@functools.lru_cache(maxsize=2)
 def _entries(model: Any, simplify: bool) -> dict[str, list[tuple[str, Any]]]:
+    """Every section's (name, expression) pairs (cached: both formats share one derivation)."""
     import sympy as sp
 
     params = list(model.p.values())
     dq = sp.Matrix(model.dq)
-    T = model.transforms[-1]
-    J = model.jacobian_tool
+    T = model.tool_pose_simplified if simplify else model.transforms[-1]
+    J = model.jacobian_tool_simplified if simplify else model.jacobian_tool
     cq = model.C * dq
     loop_cq = model.loop_coriolis_extra * dq
     x1, x2 = model.nut_positions
@@ -68,10 +71,12 @@ def _entries(model: Any, simplify: bool) -> dict[str, list[tuple[str, Any]]]:
         "Parallel pair (SPEC §4): nut positions, block angles, slides": [
             ("X_1", x1), ("X_2", x2), ("\\beta_{1,2}", -q2), ("s_{1,2}", L3 / (2 * sp.cos(q2)))],
         "Closed loop in φ: additions to $M$ (nuts, blocks, screw rotors; the φ1, φ2 armature removed)": [
-            (f"\\Delta M_{{{i + 1}{j + 1}}}", sp.simplify(model.loop_extra[i, j]))
+            (f"\\Delta M_{{{i + 1}{j + 1}}}",
+             sp.trigsimp(model.loop_extra[i, j]) if simplify else model.loop_extra[i, j])
             for i in range(5) for j in range(i, 5) if model.loop_extra[i, j] != 0],
         "Closed loop in φ: additions to $C\\dot q$ (no gravity: the nuts move horizontally)": [
-            (f"\\Delta(C\\dot q)_{{{i + 1}}}", sp.simplify(loop_cq[i])) for i in range(5) if loop_cq[i] != 0],
+            (f"\\Delta(C\\dot q)_{{{i + 1}}}", sp.factor(loop_cq[i]) if simplify else loop_cq[i])
+            for i in range(5) if loop_cq[i] != 0],
     }
 
 
