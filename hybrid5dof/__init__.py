@@ -87,6 +87,7 @@ __all__ = [
     "load_example",
     "params",
     "simulate",
+    "simulate_batch",
     *_LAZY_MODULES,
 ]
 
@@ -127,6 +128,11 @@ def load_closed_loop(machine: Any = None, **options: Any) -> Any:
 
 
 def __getattr__(name: str) -> Any:
+    if name == "simulate_batch":  # the compiled backend's batch runner: numba loads on first use only
+        from .machines.hybrid5dof.compiled.batch import simulate_batch
+
+        globals()[name] = simulate_batch
+        return simulate_batch
     if name in _LAZY_MODULES:
         module = importlib.import_module(f".{name}", __name__)
         globals()[name] = module
