@@ -116,6 +116,7 @@ def plot_joint_tracking(history: Any, path: str | Path, *, limits: Any = None) -
     n = history.q.shape[1]
     bounds = None if limits is None else [np.asarray(b, dtype=float).reshape(n) for b in limits]
     fig, axes = plt.subplots(n, 1, figsize=(8, 1.9 * n + 0.6), sharex=True, squeeze=False)
+    drawn = False
     for j, ((scale, unit), ax) in enumerate(zip(_display(history.units), axes[:, 0], strict=True)):
         ax.plot(history.t, scale * history.q_ref[:, j], "k--", lw=1.2, label="reference")
         ax.plot(history.t, scale * history.q[:, j], lw=1.0, label="actual")
@@ -123,13 +124,16 @@ def plot_joint_tracking(history: Any, path: str | Path, *, limits: Any = None) -
         if bounds is not None:
             low, high = ax.get_ylim()
             for bound in (bounds[0][j], bounds[1][j]):
-                if np.isfinite(bound):
-                    ax.axhline(scale * bound, color="r", lw=0.9, ls=":")
+                with np.errstate(over="ignore"):  # Pinocchio's ±DBL_MAX (unlimited) overflows once scaled
+                    shown = scale * bound
+                if np.isfinite(shown):
+                    ax.axhline(shown, color="r", lw=0.9, ls=":")
+                    drawn = True
             ax.set_ylim(low, high)  # a far-away limit must not squash the motion
         ax.set_ylabel(f"{history.joint_names[j]} [{unit}]")
         ax.grid(alpha=0.3)
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    if bounds is not None and np.any(np.isfinite(bounds)):
+    if drawn:
         handles.append(plt.Line2D([], [], color="r", lw=0.9, ls=":"))
         labels.append("joint limit")
     axes[0, 0].legend(handles, labels, loc="best", fontsize=8)
