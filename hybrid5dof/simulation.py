@@ -27,70 +27,12 @@ from .integrators import INTEGRATORS, Recorder, integrate
 from .run_history import build_history, build_plant, check_window
 from .simulation_backend import choose_backend
 from .stage_law import stage_law
+from .step_bounds import STABILITY_BOUNDS, check_step, max_stable_step, step_counts
 from .trajectory import JointSample
 
 __all__ = ["INTEGRATORS", "STABILITY_BOUNDS", "max_stable_step", "simulate"]
 
 Array = NDArray[np.float64]
-
-#: Stability interval ``[-bound, 0]`` of each method on ``ẏ = λ y``, real ``λ < 0``: a mode at
-#: ``λ`` stays bounded only if ``dt·|λ| ≤ bound``. RK4: the real root of ``z³ + 4z² + 12z + 24``
-#: (where |1 + z + z²/2 + z³/6 + z⁴/24| = 1); semi-implicit Euler advances the controller states
-#: by forward Euler (|1 + z| ≤ 1), and so does a sampled controller once per control period.
-STABILITY_BOUNDS = {"rk4": 2.785293563405282, "semi-implicit-euler": 2.0}
-_FORWARD_EULER_BOUND = 2.0
-
-
-def max_stable_step(controller: Any, integrator: str = "rk4", control_period: float | None = None) -> float:
-    """Largest step [s] that keeps the controller's fastest mode stable (``inf`` if it is not stiff).
-
-    ``bound / controller.fastest_rate`` with the integrator's :data:`STABILITY_BOUNDS` entry; for a
-    sampled controller (``control_period`` given) the limit applies to the control period, the
-    controller state advancing by forward Euler once per period. :func:`simulate` refuses a larger
-    ``dt`` (or period). E.g. the independent-joint PID (pole −11197 rad/s): 2.487e-4 s (RK4),
-    1.786e-4 s (semi-implicit Euler, or sampled).
-
-    Args:
-        controller: any controller; only ``fastest_rate`` [rad/s] (``None``/absent = not stiff) is read.
-        integrator: one of :data:`INTEGRATORS`.
-        control_period: ``None`` for continuous control, else the sampling period [s], > 0.
-
-    Raises:
-        InvalidInput: an unknown integrator, a non-positive period or ``fastest_rate``.
-    """
-    if integrator not in STABILITY_BOUNDS:
-        raise InvalidInput(f"integrator must be one of {list(INTEGRATORS)}, got {integrator!r}")
-    if control_period is not None and not as_finite_float(control_period, "control_period") > 0.0:
-        raise InvalidInput(f"control_period must be > 0 s (or None for continuous control), got {control_period!r}")
-    rate = getattr(controller, "fastest_rate", None)
-    if rate is None:
-        return math.inf
-    rate = as_finite_float(rate, "controller.fastest_rate")
-    if rate <= 0.0:
-        raise InvalidInput(f"controller.fastest_rate must be > 0 rad/s (or None), got {rate!r}")
-    bound = _FORWARD_EULER_BOUND if control_period is not None else STABILITY_BOUNDS[integrator]
-    return bound / rate
-
-
-def _round_down(value: float, digits: int = 3) -> float:
-    """``value`` > 0 rounded down to ``digits`` significant digits (a printed limit that still holds)."""
-    scale = 10.0 ** (math.floor(math.log10(value)) - digits + 1)
-    return math.floor(value / scale) * scale
-
-
-def _check_step(controller: Any, integrator: str, dt: float, period: float | None) -> None:
-    """Raise :class:`InvalidInput` when ``dt`` (or the control period) exceeds :func:`max_stable_step`."""
-    limit = max_stable_step(controller, integrator, period)
-    step, what = (dt, "dt") if period is None else (period, "control_period")
-    if step <= limit:
-        return
-    name = getattr(controller, "name", type(controller).__name__)
-    scheme = f"integrator={integrator!r}" if period is None else "a sampled controller (forward Euler per period)"
-    raise InvalidInput(
-        f"{what} = {step:g} s is too large for the {name}: its fastest pole ≈ −{controller.fastest_rate:.0f} rad/s "
-        f"diverges with {scheme} beyond {what} = {limit:.4g} s; use {what} ≤ {_round_down(limit):.3g} s"
-    )
-
 
 def _reference_arrays(trajectory: Any, times: Array, nv: int) -> tuple[Array, Array, Array]:
     """The reference at ``times``: contiguous float64 q, qd, qdd (N, nv), all checked."""
@@ -119,24 +61,6 @@ def _run_bytes(n_steps: int, nv: int, rk4: bool) -> float:
     stride = 2 if rk4 else 1
     per_sample = stride * (1 + 3 * nv) + (1 + 3 * nv) + 4 * nv + 2 * 16 + 3 + 4
     return 8.0 * per_sample * (n_steps + 1)
-
-
-def _steps(duration: float, dt: float, control_period: float | None, *, default: bool = False) -> tuple[int, int]:
-    """Steps of ``dt`` in ``duration`` and steps per control period (0: continuous), checked."""
-    n_steps = round(duration / dt)
-    if n_steps < 1 or abs(n_steps * dt - duration) > 1e-6 * dt + 1e-12 * duration:
-        multiples = sorted({max(1, math.floor(duration / dt)), max(1, math.ceil(duration / dt))})
-        choices = " or ".join(f"{m * dt:.6g}" for m in multiples)
-        hint = f"pass duration = {choices} s (or a dt dividing it)" if duration > 0 else "pass a duration > 0"
-        source = " (the trajectory's duration)" if default else ""
-        raise InvalidInput(f"duration = {duration!r} s{source} must be a positive multiple of dt = {dt!r} s: {hint}")
-    if control_period is None:
-        return n_steps, 0
-    ratio = control_period / dt
-    hold = round(ratio)
-    if hold < 1 or abs(ratio - hold) > 1e-6:
-        raise InvalidInput(f"control_period = {control_period!r} s must be a positive multiple of dt = {dt!r} s")
-    return n_steps, hold
 
 
 def simulate(
@@ -244,8 +168,8 @@ def simulate(
     default_duration = duration is None
     duration = as_finite_float(trajectory.duration if default_duration else duration, "duration")
     period = None if control_period is None else as_finite_float(control_period, "control_period")
-    n_steps, hold = _steps(duration, dt, period, default=default_duration)
-    _check_step(controller, integrator, dt, period)
+    n_steps, hold = step_counts(duration, dt, period, default=default_duration)
+    check_step(controller, integrator, dt, period)
     check_memory(_run_bytes(n_steps, robot.nv, integrator == "rk4"),
                  f"simulate: {n_steps:,} steps of dt = {dt:g} s over {duration:g} s",
                  "use a larger dt or a shorter duration")
