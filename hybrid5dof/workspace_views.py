@@ -113,7 +113,7 @@ def plot_workspace_views(points: Any, path: str | Path, *, max_points: int = 60_
     # the tall top view beside the 3-D plot, the long side view below it: fits clouds long in y (gantries)
     axes = fig.subplot_mosaic([["3d", "3d", "xy"], ["3d", "3d", "xy"], ["yz", "yz", "xz"]],
                               per_subplot_kw={"3d": {"projection": "3d"}})
-    ax3d = axes["3d"]
+    ax3d: Any = axes["3d"]  # an Axes3D (subplot_mosaic is typed as returning plain Axes)
     artist = ax3d.scatter(pts[:, 0], pts[:, 1], pts[:, 2], c=pts[:, 2], s=0.4, cmap="viridis", linewidths=0,
                           rasterized=True)
     for axis in (ax3d.xaxis, ax3d.yaxis, ax3d.zaxis):

@@ -37,7 +37,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--out", required=True, metavar="DIR", help="output directory (created if needed)")
     parser.add_argument("--only", type=_numbers, default=None, metavar="N,N,..",
                         help="only these report figures (2, 3, 4, 5, 7, 10, 11, 12, 13, 16, 19)")
-    parser.add_argument("--workspace-samples", type=int, default=200_000,
-                        help="random joint samples of the Fig. 7 workspace (default 200000)")
+    parser.add_argument("--workspace-samples", type=int, default=100_000,
+                        help="random joint samples of the Fig. 7 workspace (default 100000)")
     parser.add_argument("--no-progress", action="store_true", help="no progress lines")
     parser.set_defaults(func=_run)

@@ -3,8 +3,8 @@
 Modules: :mod:`.ranges` (the report's joint ranges), :mod:`.schematic` (Fig. 2, DH frames),
 :mod:`.parallel_view` (Figs. 3, 4, top view of the parallel module), :mod:`.playback`
 (Figs. 10, 11, 12, 13: kinematic playback from IK alone), :mod:`.runs` (Figs. 16, 19 and the
-joint-PID check, from simulations), :mod:`.catalogue` (what the report shows and claims, figure
-by figure) and :mod:`.figures` (draw them all and write ``index.md``).
+joint-PID check, from simulations) and :mod:`.figures` (draw them all, with what the report shows and
+claims figure by figure, and write ``index.md``).
 """
 
 from __future__ import annotations

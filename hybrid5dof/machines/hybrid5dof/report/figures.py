@@ -36,7 +36,7 @@ class FigureRecord:
     toolkit: str = ""
 
 
-def _figure(size: tuple[float, float], layout: str | None = "constrained") -> Any:
+def _figure(size: tuple[float, float], layout: Any = "constrained") -> Any:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -112,13 +112,14 @@ def _fig07(out: Path, p: Params, ctx: dict[str, Any]) -> FigureRecord:
     cloud = sample_workspace(p, samples=int(ctx["workspace_samples"]), seed=0)
     files = ["fig07_workspace_3d.png", "fig07_workspace_xz.png", "fig07_workspace_yz.png",
              "fig07_workspace_views.png", "fig07_workspace_report_ranges.png"]
-    plot_workspace(cloud, out / files[0], title="Tool-point workspace, SPEC joint ranges")
-    plot_workspace_projection(cloud, out / files[1], "xz")
-    plot_workspace_projection(cloud, out / files[2], "yz")
-    plot_workspace_views(cloud, out / files[3], title="Tool-point workspace, SPEC joint ranges")
+    shown = 25_000  # points drawn per plot: legible, and the 3-D scatters dominate the run time
+    plot_workspace(cloud, out / files[0], title="Tool-point workspace, SPEC joint ranges", max_points=shown)
+    plot_workspace_projection(cloud, out / files[1], "xz", max_points=shown)
+    plot_workspace_projection(cloud, out / files[2], "yz", max_points=shown)
+    plot_workspace_views(cloud, out / files[3], title="Tool-point workspace, SPEC joint ranges", max_points=shown)
     rp = report_ranges_params(p)
     report_cloud = sample_workspace(rp, grid=REPORT_GRID)
-    plot_workspace_views(report_cloud, out / files[4],
+    plot_workspace_views(report_cloud, out / files[4], max_points=shown,
                          title="Tool-point workspace, the report's joint ranges and 100×30×25×10×10 grid")
     lo, hi = cloud.bounds()
     rlo, rhi = report_cloud.bounds()
@@ -216,6 +217,28 @@ def _fig19(out: Path, p: Params, ctx: dict[str, Any]) -> FigureRecord:
                         f"{min(settled):.2f}–{max(settled):.2f} s (theory (1+5t)e^(−5t): {settle_time_2pct():.2f} s)")
 
 
+def _velocity(out: Path, p: Params, ctx: dict[str, Any]) -> FigureRecord:
+    from ....resolved_rate import resolved_rates
+    from ..serial import load
+    from .schematic import SCHEMATIC_Q
+
+    robot = load(p)
+    q = np.array(SCHEMATIC_Q)
+    psi = float(q[1] + q[3])
+    tilt = resolved_rates(robot, q, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0])  # 1 rad/s about x0: partly not realisable
+    qdot = np.array([0.1, 0.2, -0.1, 0.3, -0.2])
+    back = resolved_rates(robot, q, robot.jacobian(q) @ qdot)
+    return FigureRecord("J", "velocity appendix (no figure): Jacobian, twist → joint rates", [],
+                        "`hybrid5dof.resolved_rate.resolved_rates(robot, q, twist)` (any Robot; least squares, "
+                        "the non-realisable part reported)",
+                        "Jee printed with cos φ3 for cos φ5 in entry (1,1) and L1 = 0.45 (m) amid mm; ω6 as printed "
+                        "is right; no twist → rates map",
+                        f"Jee with the typo fixed = Pinocchio's to 1e-12; the robot cannot turn the tool about "
+                        f"(sin ψ, cos ψ, 0): at ψ = {np.degrees(psi):.0f}° a 1 rad/s turn about x0 leaves "
+                        f"{tilt.residual_norm:.3f} rad/s unrealised (= \\|sin ψ\\|); realisable twists give the rates "
+                        f"back to {np.max(np.abs(back.qdot - qdot)):.0e}")
+
+
 def _not_drawn() -> list[FigureRecord]:
     return [
         FigureRecord("1", "photo of the robot", [], "3-D model instead: `hybrid5dof view` (meshcat)", "", ""),
@@ -242,7 +265,7 @@ _COVERS = {2: (2,), 3: (3, 4), 5: (5,), 7: (7,), 10: (10, 11, 12, 13), 16: (16,)
 
 
 def make_figures(out: str | Path, *, only: Iterable[int] | None = None, params: Params | None = None,
-                 workspace_samples: int = 200_000, progress: bool = False) -> list[FigureRecord]:
+                 workspace_samples: int = 100_000, progress: bool = False) -> list[FigureRecord]:
     """Draw the report's figures into ``out`` (created if needed) and write ``out/index.md``.
 
     Args:
@@ -269,7 +292,7 @@ def make_figures(out: str | Path, *, only: Iterable[int] | None = None, params: 
         raise InvalidInput(f"figures {sorted(wanted - drawable)} are not drawn by the toolkit; choose from "
                            f"{sorted(drawable)}")
     ctx: dict[str, Any] = {"workspace_samples": workspace_samples}
-    records = _not_drawn()
+    records = _not_drawn() + [_velocity(directory, p, ctx)]
     for key, drawer in FIGURES.items():
         covers = _COVERS[key]
         if wanted is not None and not wanted & set(covers):
@@ -279,7 +302,7 @@ def make_figures(out: str | Path, *, only: Iterable[int] | None = None, params: 
             print(f"figures: drawing Fig. {', '.join(map(str, covers))}", file=sys.stderr, flush=True)
         result = drawer(directory, p, ctx)
         records += result if isinstance(result, list) else [result]
-    records.sort(key=lambda r: (float(r.number.split()[0].split(",")[0]), r.number))
+    records.sort(key=lambda r: (float(r.number.split()[0].split(",")[0]) if r.number[0].isdigit() else 99.0, r.number))
     write_index(records, directory / "index.md")
     return records
 

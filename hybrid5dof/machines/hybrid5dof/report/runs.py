@@ -46,8 +46,8 @@ def joint_pid_saddle(params: Params | None = None, dt: float = 1e-4) -> Any:
 
     robot = load(resolve_params(params))
     traj = saddle(robot.params)
-    controller = build_controller("joint-pid", robot, np.asarray(traj.joint(0.0).q))
-    plant = load(controller.plant_params(robot.params))
+    controller: Any = build_controller("joint-pid", robot, np.asarray(traj.joint(0.0).q))
+    plant = load(controller.plant_params(robot.params))  # the motor rotors belong to the plant
     return simulate(robot, traj, controller, dt, plant=plant, backend="auto")
 
 

@@ -36,9 +36,10 @@ def dh_frames(q: Any, params: Params | None = None) -> Array:
 
 def _triad_lengths(origins: Array, base: float) -> list[float]:
     """Triad length per frame: shorter for each later frame on an origin already used."""
-    lengths, seen = [], []
+    lengths: list[float] = []
+    seen: list[Array] = []
     for origin in origins:
-        same = sum(np.linalg.norm(origin - other) < 1e-6 for other in seen)
+        same = sum(bool(np.linalg.norm(origin - other) < 1e-6) for other in seen)
         lengths.append(base * (1.0 - 0.28 * same))
         seen.append(origin)
     return lengths
@@ -75,8 +76,8 @@ def draw_dh_schematic(fig: Any, q: Any = SCHEMATIC_Q, params: Params | None = No
     ax.plot(rail[:, 0], rail[:, 1], rail[:, 2], color="0.6", lw=1.0, ls="--")
     lengths = _triad_lengths(origins, 220.0)
     # frames on one origin get their labels spread apart (mm, base axes)
-    label_offsets = {0: (0, 0, 40), 1: (0, 0, 60), 2: (0, 0, -70), 3: (0, 0, -60), 4: (0, 220, 170),
-                     5: (0, 220, 20), 6: (0, 220, -130)}
+    label_offsets = {0: (0, 0, 40), 1: (0, 0, 60), 2: (0, 0, -70), 3: (0, 0, -60), 4: (0, -260, 170),
+                     5: (0, -260, 20), 6: (0, -260, -130)}
     for i, T in enumerate(frames):
         o = 1e3 * T[:3, 3]
         for k in range(3):
@@ -103,7 +104,7 @@ def draw_dh_schematic(fig: Any, q: Any = SCHEMATIC_Q, params: Params | None = No
 
 def _dh_text(fig: Any, q: Any, p: Params) -> None:
     qv = np.asarray(q, dtype=float)
-    rows = ["modified DH (SPEC §2)", "i  α(i−1)  a(i−1)    d(i)        θ(i)"]
+    rows = ["modified DH (SPEC §2)", f"i  {'α(i−1)':<6} {'a(i−1)':<8}  {'d(i)':<19} θ(i)"]
     cells = [
         ("1", "90°", "0", f"φ1 = {qv[0] * 1e3:.0f} mm", "0"),
         ("2", "90°", "0", "0", f"φ2 = {np.degrees(qv[1]):.0f}°"),
