@@ -145,7 +145,7 @@ def test_figures_command_writes_the_index_and_pngs(tmp_path, capsys):
     for number in ("| 1 |", "| 2 |", "| 3 |", "| 4 |", "| 7 |", "| 11 |", "| 16 |", "| 19 |"):
         assert number in index
     assert "fig03_parallel_top_view.png" in index and "0–500 mm" in index  # Fig. 5: the report's φ3 range
-    for name in ("fig03_parallel_top_view.png", "fig04_phi2_limits.png"):
+    for name in ("fig03_parallel_top_view.png", "fig04_phi2_limits.png", "fig05_joint_ranges.png"):
         assert (out / name).read_bytes().startswith(PNG_SIGNATURE) and (out / name).stat().st_size > 10_000
     assert not (out / "fig19_computed_torque_joints.png").exists()  # not asked for
     with pytest.raises(InvalidInput, match="not drawn"):

@@ -89,7 +89,9 @@ def _fig03_04(out: Path, p: Params, ctx: dict[str, Any]) -> list[FigureRecord]:
 
 
 def _fig05(out: Path, p: Params, ctx: dict[str, Any]) -> FigureRecord:
-    from .ranges import REPORT_LOWER, REPORT_UPPER
+    from .ranges import REPORT_LOWER, REPORT_UPPER, plot_joint_ranges
+
+    plot_joint_ranges(out / "fig05_joint_ranges.png", p)
 
     def fmt(lo: float, hi: float, j: int) -> str:
         if not (math.isfinite(lo) and math.isfinite(hi)):
@@ -98,8 +100,8 @@ def _fig05(out: Path, p: Params, ctx: dict[str, Any]) -> FigureRecord:
 
     report = ", ".join(f"φ{j + 1} {fmt(REPORT_LOWER[j], REPORT_UPPER[j], j)}" for j in range(5))
     spec = ", ".join(f"φ{j + 1} {fmt(p.q_lower[j], p.q_upper[j], j)}" for j in range(5))
-    return FigureRecord("5", "joint ranges (code listing)", [],
-                        "`report.ranges` (`workspace --ranges report` or `spec`)", report,
+    return FigureRecord("5", "joint ranges (code listing)", ["fig05_joint_ranges.png"],
+                        "`report.ranges.plot_joint_ranges` (`workspace --ranges report` or `spec`)", report,
                         spec + " (the report's φ3 0–500 mm cannot hold its own paths)")
 
 

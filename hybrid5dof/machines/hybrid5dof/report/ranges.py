@@ -9,11 +9,12 @@ widens φ3 to [0, 1.2] m: the report's 0–500 mm ram cannot hold either of its 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from .._resolve import resolve_params
 from ..params import Params
 
-__all__ = ["RANGES", "REPORT_LOWER", "REPORT_UPPER", "ranges_params", "report_ranges_params"]
+__all__ = ["RANGES", "REPORT_LOWER", "REPORT_UPPER", "plot_joint_ranges", "ranges_params", "report_ranges_params"]
 
 #: The report's joint ranges (SI: m, rad, m, rad, rad), Fig. 5.
 REPORT_LOWER = (0.0, -0.92, 0.0, 0.0, 0.0)
@@ -48,3 +49,43 @@ def ranges_params(name: str, params: Params | None = None) -> Params:
     if name == "report":
         return report_ranges_params(params)
     raise InvalidInput(f"ranges must be one of {list(RANGES)}, got {name!r}")
+
+
+def plot_joint_ranges(path: Any, params: Params | None = None, dt: float = 0.005) -> Any:
+    """Report Fig. 5 as a picture: the report's and SPEC's ranges of φ1..φ3 and what its two paths need; PNG.
+
+    The paths' needs come from their inverse kinematics without limits (:mod:`.playback`).
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from ..report_paths import lissajous, saddle
+    from .playback import kinematic_playback
+
+    p = resolve_params(params)
+    needs = {name: kinematic_playback(traj, dt, p).q for name, traj in (("saddle", saddle(p)),
+                                                                       ("Lissajous", lissajous(p)))}
+    fig = Figure(figsize=(11, 4.2), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(1, 3)
+    units = (("φ1", 1e3, "mm"), ("φ2", math.degrees(1.0), "deg"), ("φ3", 1e3, "mm"))
+    for j, (ax, (name, scale, unit)) in enumerate(zip(axes, units, strict=True)):
+        rows = [("report (Fig. 5)", REPORT_LOWER[j], REPORT_UPPER[j], "tab:orange"),
+                ("SPEC", p.q_lower[j], p.q_upper[j], "tab:blue")]
+        rows += [(f"{label} needs", float(q[:, j].min()), float(q[:, j].max()), "0.45") for label, q in needs.items()]
+        for k, (_, lo, hi, colour) in enumerate(rows):
+            ax.barh(k, scale * (hi - lo), left=scale * lo, color=colour, alpha=0.8, height=0.6)
+            ax.text(scale * 0.5 * (lo + hi), k, f"{scale * lo:.0f} … {scale * hi:.0f}", va="center", ha="center",
+                    fontsize=8, color="white", weight="bold")
+        ax.set_yticks(range(len(rows)), [r[0] for r in rows])
+        ax.invert_yaxis()
+        ax.set_xlabel(f"{name} [{unit}]")
+        ax.grid(alpha=0.3, axis="x")
+        ax.use_sticky_edges = False  # bars pin the axis to their ends otherwise
+        ax.margins(x=0.06)
+        if j:
+            ax.tick_params(labelleft=False)
+    fig.suptitle("Joint ranges: the report's, SPEC's, and what the report's paths need (φ4, φ5: unlimited)",
+                 fontsize=11)
+    fig.savefig(path, dpi=100)
+    return path
