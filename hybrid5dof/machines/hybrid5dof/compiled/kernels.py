@@ -35,22 +35,6 @@ loop_mass_bias = _jit(gen.loop_mass_bias)
 
 
 @_jit
-def _mass_bias(q, v, p, loop, M, h):  # type: ignore[no-untyped-def]
-    if loop:
-        loop_mass_bias(q, v, p, M, h)
-    else:
-        mass_bias(q, v, p, M, h)
-
-
-@_jit
-def _friction(v, f, j):  # type: ignore[no-untyped-def]
-    """Friction effort of joint j: f = [viscous (5), coulomb (5), v_s]."""
-    if f[5 + j] == 0.0:  # no Coulomb part: skip the tanh
-        return f[j] * v[j]
-    return f[j] * v[j] + f[5 + j] * math.tanh(v[j] / f[10])
-
-
-@_jit
 def _solve(M, b, out, L, y):  # type: ignore[no-untyped-def]
     """out = M⁻¹ b for a symmetric positive definite 5×5 M (Cholesky into L, M untouched; y scratch)."""
     for j in range(5):
@@ -77,34 +61,40 @@ def _solve(M, b, out, L, y):  # type: ignore[no-untyped-def]
 
 
 @_jit
-def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, share):  # type: ignore[no-untyped-def]
+def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, share, a):  # type: ignore[no-untyped-def]
     """τ (5,) and ẋ of the controller at reference row i (laws of hybrid5dof.control).
 
     With ``share`` (computed torque on a model equal to the plant), ``M`` (5×5) and ``h`` (5,) receive
-    the model's M(q) and h(q, q̇) for the plant to reuse; ``W`` (8, 5) is scratch.
+    the model's M(q) and h(q, q̇) for the plant to reuse; ``a`` (5,) and ``W`` (8, 5) are scratch (rows of
+    ``W`` are views, which cost reference counting: the hot computed-torque path uses ``a`` only).
     """
-    w1, w2, w3 = W[0], W[1], W[2]
     if kind == COMPUTED_TORQUE:
         for j in range(5):  # a = (q̈d + Kd q̇d + Kp qd) − (Kp q + Kd q̇), grouped like the controller
-            w1[j] = (rqdd[i, j] + cp[5 + j] * rqd[i, j] + cp[j] * rq[i, j]) - (cp[j] * q[j] + cp[5 + j] * v[j])
+            a[j] = (rqdd[i, j] + cp[5 + j] * rqd[i, j] + cp[j] * rq[i, j]) - (cp[j] * q[j] + cp[5 + j] * v[j])
         if share or cloop:
-            _mass_bias(q, v, pc, cloop, M, h)
+            if cloop:  # the wrapper function cost ~0.7 µs per call: called directly
+                loop_mass_bias(q, v, pc, M, h)
+            else:
+                mass_bias(q, v, pc, M, h)
             for j in range(5):
                 s = 0.0
                 for k in range(5):
-                    s += M[j, k] * w1[k]
+                    s += M[j, k] * a[k]
                 tau[j] = s + h[j]
         else:  # one RNEA pass is cheaper than M a + h
-            rnea(q, v, w1, pc, tau)
-        for j in range(5):
-            tau[j] += _friction(v, fc, j)
+            rnea(q, v, a, pc, tau)
+        for j in range(5):  # friction τ_f(v) (inline: a helper call cost more than the sum)
+            effort = fc[j] * v[j]
+            if fc[5 + j] != 0.0:
+                effort += fc[5 + j] * math.tanh(v[j] / fc[10])
+            tau[j] += effort
     elif kind == PD_GRAVITY:
-        gravity(q, pc, w1)
+        gravity(q, pc, a)
         for j in range(5):
-            tau[j] = cp[j] * (rq[i, j] - q[j]) + cp[5 + j] * (rqd[i, j] - v[j]) + w1[j]
+            tau[j] = cp[j] * (rq[i, j] - q[j]) + cp[5 + j] * (rqd[i, j] - v[j]) + a[j]
     elif kind == SLIDING_MODE:
         # cp = [lam, kd, model_error, eta, boundary] (5 each)
-        s_var, vr, ar = W[3], W[4], W[5]
+        w1, w2, w3, s_var, vr, ar = W[0], W[1], W[2], W[3], W[4], W[5]
         for j in range(5):
             e = q[j] - rq[i, j]
             e_dot = v[j] - rqd[i, j]
@@ -114,8 +104,14 @@ def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h
         for j in range(5):  # C(q, v) vr by polarisation of h − g
             w1[j] = v[j] + vr[j]
             w2[j] = v[j] - vr[j]
-        _mass_bias(q, w2, pc, cloop, M, h)  # h(q, v − vr) (M is the same at both)
-        _mass_bias(q, w1, pc, cloop, M, w3)  # h(q, v + vr)
+        if cloop:  # the wrapper function cost ~0.7 µs per call: called directly
+            loop_mass_bias(q, w2, pc, M, h)
+        else:
+            mass_bias(q, w2, pc, M, h)
+        if cloop:  # the wrapper function cost ~0.7 µs per call: called directly
+            loop_mass_bias(q, w1, pc, M, w3)
+        else:
+            mass_bias(q, w1, pc, M, w3)
         for j in range(5):
             w1[j] = h[j]
         gravity(q, pc, w2)
@@ -130,7 +126,12 @@ def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h
             nominal = m_ar + w3[j] + w2[j]
             gain = cp[10 + j] * abs(nominal) + cp[15 + j] * M[j, j]
             ratio = min(max(s_var[j] / cp[20 + j], -1.0), 1.0)
-            tau[j] = nominal - m_s + _friction(v, fc, j) - gain * ratio
+            tau[j] = nominal - m_s - gain * ratio
+        for j in range(5):  # friction τ_f(v) (inline: a helper call cost more than the sum)
+            effort = fc[j] * v[j]
+            if fc[5 + j] != 0.0:
+                effort += fc[5 + j] * math.tanh(v[j] / fc[10])
+            tau[j] += effort
     else:  # JOINT_PID; cp = [gear (5), Ra, La, Km, Kb, P, I, D, N, pole, prefilter]
         ra, la, km, kb = cp[5], cp[6], cp[7], cp[8]
         kp_, ki, kd_, nf, pole = cp[9], cp[10], cp[11], cp[12], cp[13]
@@ -152,14 +153,21 @@ def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h
 
 
 @_jit
-def _plant(q, v, tau, pp, fp, ploop, acc, M, h, W, L, shared):  # type: ignore[no-untyped-def]
+def _plant(q, v, tau, pp, fp, ploop, acc, M, h, rhs, y, L, shared):  # type: ignore[no-untyped-def]
     """q̈ of the plant: M(q) q̈ = τ − τ_f(v) − h(q, v); ``shared``: M, h hold the plant's already."""
     if not shared:
-        _mass_bias(q, v, pp, ploop, M, h)
-    rhs = W[6]
+        if ploop:  # the wrapper function cost ~0.7 µs per call: called directly
+            loop_mass_bias(q, v, pp, M, h)
+        else:
+            mass_bias(q, v, pp, M, h)
     for j in range(5):
-        rhs[j] = tau[j] - _friction(v, fp, j) - h[j]
-    _solve(M, rhs, acc, L, W[7])
+        rhs[j] = tau[j] - h[j]
+    for j in range(5):  # friction τ_f(v) (inline: a helper call cost more than the sum)
+        effort = fp[j] * v[j]
+        if fp[5 + j] != 0.0:
+            effort += fp[5 + j] * math.tanh(v[j] / fp[10])
+        rhs[j] -= effort
+    _solve(M, rhs, acc, L, y)
 
 
 @_jit
@@ -189,6 +197,9 @@ def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, pl
     L = np.empty((5, 5))
     W = np.empty((8, 5))
     h = np.empty(5)
+    a = np.empty(5)
+    rhs = np.empty(5)
+    y = np.empty(5)
     # computed torque on a model equal to the plant: one M(q), h(q, q̇) per stage serves both
     same = kind == COMPUTED_TORQUE and cloop == ploop
     if same:
@@ -211,8 +222,8 @@ def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, pl
             for c in range(nx):
                 x[c] = held_next[c]
         if control:
-            _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, same)
-        _plant(q, v, tau, pp, fp, ploop, acc, M, h, W, L, same and control)
+            _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, same, a)
+        _plant(q, v, tau, pp, fp, ploop, acc, M, h, rhs, y, L, same and control)
         if sampled:
             if control:
                 for c in range(nx):
@@ -257,8 +268,8 @@ def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, pl
                 for c in range(nx):
                     xs[c] = x[c] + scale * kx[stage - 1, c]
                 if not sampled:
-                    _control(kind, cp, ts, qs, vs, xs, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, same)
-                _plant(qs, vs, tau, pp, fp, ploop, acc, M, h, W, L, same and not sampled)
+                    _control(kind, cp, ts, qs, vs, xs, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, same, a)
+                _plant(qs, vs, tau, pp, fp, ploop, acc, M, h, rhs, y, L, same and not sampled)
                 for c in range(5):
                     kq[stage, c] = vs[c]
                     kv[stage, c] = acc[c]
