@@ -125,7 +125,8 @@ def plot_workspace_views(points: Any, path: str | Path, *, max_points: int = 60_
     ax3d.set_title("3-D (colour: z)", fontsize=10)
     fig.colorbar(artist, ax=ax3d, shrink=0.6, pad=0.02, label="z [mm]")
     for plane in ("xy", "xz", "yz"):
+        # the bottom row's bars go below their panels: beside them their labels would touch the next panel
         fig.colorbar(_draw_plane(axes[plane], pts, plane), ax=axes[plane], shrink=0.9,
-                     label=f"{_AXIS[PLANES[plane][2]]} [mm]")
+                     location="right" if plane == "xy" else "bottom", label=f"{_AXIS[PLANES[plane][2]]} [mm]")
     fig.suptitle(title or f"Tool-point workspace ({n:,} joint samples)")
     return _save(fig, out, dpi)
