@@ -179,3 +179,14 @@ def test_a_custom_machine_plugs_in_through_its_hooks(tmp_path):
     assert history.metadata["machine"] == "disc"
     with history.to_csv(tmp_path / "h.csv").open() as handle:
         assert "P1 [W]" in next(csv.reader(handle))
+
+
+def test_the_joint_pid_plant_carries_the_machine_with_its_rotors(robot):
+    pid = control.IndependentJointPID(robot)
+    plant = pid.plant_for(robot)
+    assert isinstance(plant.machine, HybridHooks) and plant.machine is not robot.machine
+    added = np.asarray(plant.params.rotor_inertia) - np.asarray(REF.rotor_inertia)
+    np.testing.assert_allclose(added, pid.armature, rtol=1e-12)  # G²J per joint, by the PID's own numbers
+    assert plant.params == pid.plant_params(REF) and plant.machine.params == plant.params
+    np.testing.assert_allclose(plant.model.armature, np.asarray(plant.params.rotor_inertia), rtol=1e-12)
+    assert NO_HOOKS.with_rotors(pid.armature, pid.viscous_friction) == (None, None)
