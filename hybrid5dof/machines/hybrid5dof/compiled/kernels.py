@@ -170,6 +170,124 @@ def _plant(q, v, tau, pp, fp, ploop, acc, M, h, rhs, y, L, shared):  # type: ign
     _solve(M, rhs, acc, L, y)
 
 
+PARAM_L3 = 58  # index of L3 in layout.PARAMETER_NAMES (checked by the tests)
+
+
+@_jit
+def _ct_stage(i, q, v, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs):  # type: ignore[no-untyped-def]
+    """One stage of continuous computed torque: τ at (q, q̇) and the plant's q̈ (everything in one call)."""
+    for j in range(5):  # a = (q̈d + Kd q̇d + Kp qd) − (Kp q + Kd q̇), grouped like the controller
+        a[j] = (rqdd[i, j] + cp[5 + j] * rqd[i, j] + cp[j] * rq[i, j]) - (cp[j] * q[j] + cp[5 + j] * v[j])
+    if share or cloop:
+        if cloop:
+            loop_mass_bias(q, v, pc, M, h)
+        else:
+            mass_bias(q, v, pc, M, h)
+        for j in range(5):
+            s = 0.0
+            for k in range(5):
+                s += M[j, k] * a[k]
+            tau[j] = s + h[j]
+    else:  # one RNEA pass is cheaper than M a + h
+        rnea(q, v, a, pc, tau)
+    if not share:
+        if ploop:
+            loop_mass_bias(q, v, pp, M, h)
+        else:
+            mass_bias(q, v, pp, M, h)
+    for j in range(5):  # the model's friction joins τ, the plant's opposes the motion
+        model_effort = fc[j] * v[j]
+        if fc[5 + j] != 0.0:
+            model_effort += fc[5 + j] * math.tanh(v[j] / fc[10])
+        plant_effort = fp[j] * v[j]
+        if fp[5 + j] != 0.0:
+            plant_effort += fp[5 + j] * math.tanh(v[j] / fp[10])
+        tau[j] += model_effort
+        rhs[j] = (tau[j] - h[j]) - plant_effort
+    _solve(M, rhs, acc, L, y)
+
+
+@_jit
+def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, threshold,  # type: ignore[no-untyped-def]
+                  record, out_q, out_v, out_qdd, out_tau, summary):
+    """:func:`integrate` for continuous computed torque (no controller state): the benchmark's hot path,
+    one call per stage (≈1.7× faster than the general loop here, the same bits)."""
+    share = cloop == ploop
+    for c in range(pp.size):
+        if pc[c] != pp[c]:
+            share = False
+    stride = 2 if rk4 else 1
+    q = q0.copy()
+    v = v0.copy()
+    M = np.empty((5, 5))
+    L = np.empty((5, 5))
+    h = np.empty(5)
+    a = np.empty(5)
+    acc = np.empty(5)
+    y = np.empty(5)
+    rhs = np.empty(5)
+    tau = np.empty(5)
+    kq = np.empty((4, 5))
+    kv = np.empty((4, 5))
+    qs = np.empty(5)
+    vs = np.empty(5)
+    l3 = pp[PARAM_L3]
+    for j in range(4):
+        for c in range(5):
+            summary[j, c] = 0.0
+    for k in range(n_steps + 1):
+        i = stride * k
+        _ct_stage(i, q, v, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
+        finite = True
+        for c in range(5):
+            if not (math.isfinite(acc[c]) and math.isfinite(tau[c])):
+                finite = False
+            if record:
+                out_q[k, c] = q[c]
+                out_v[k, c] = v[c]
+                out_qdd[k, c] = acc[c]
+                out_tau[k, c] = tau[c]
+            e = abs(q[c] - rq[i, c])
+            summary[0, c] = max(summary[0, c], e)
+            summary[1, c] += e * e
+            summary[2, c] = max(summary[2, c], abs(tau[c]))
+        kk = math.cos(q[1]) ** 2 / l3
+        summary[3, 0] = max(summary[3, 0], abs(0.5 * tau[0] - kk * tau[1]))
+        summary[3, 1] = max(summary[3, 1], abs(0.5 * tau[0] + kk * tau[1]))
+        if not finite:
+            return 2, k, 0
+        if k == n_steps:
+            break
+        if rk4:
+            for c in range(5):
+                kq[0, c] = v[c]
+                kv[0, c] = acc[c]
+            for stage in range(1, 4):
+                scale = dt if stage == 3 else 0.5 * dt
+                for c in range(5):
+                    qs[c] = q[c] + scale * kq[stage - 1, c]
+                    vs[c] = v[c] + scale * kv[stage - 1, c]
+                _ct_stage(i + (2 if stage == 3 else 1), qs, vs, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd,
+                          rqdd, M, h, a, tau, acc, L, y, rhs)
+                for c in range(5):
+                    kq[stage, c] = vs[c]
+                    kv[stage, c] = acc[c]
+            sixth = dt / 6.0
+            for c in range(5):
+                q[c] += sixth * (kq[0, c] + 2.0 * (kq[1, c] + kq[2, c]) + kq[3, c])
+                v[c] += sixth * (kv[0, c] + 2.0 * (kv[1, c] + kv[2, c]) + kv[3, c])
+        else:
+            for c in range(5):
+                v[c] += dt * acc[c]
+                q[c] += dt * v[c]
+        for c in range(5):
+            if not (abs(q[c]) <= threshold):
+                return 1, k + 1, c
+            if not (abs(v[c]) <= threshold):
+                return 1, k + 1, 5 + c
+    return 0, n_steps, 0
+
+
 @_jit
 def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, hold,  # type: ignore[no-untyped-def]
               threshold, record, out_q, out_v, out_qdd, out_tau, summary):
@@ -181,6 +299,9 @@ def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, pl
     max |q − q_ref| per joint, Σ (q − q_ref)² per joint, max |τ|, and [max |F1|, max |F2|, 0, 0, 0]
     of the screw forces (``pp``'s L3).
     """
+    if kind == COMPUTED_TORQUE and hold == 0:
+        return _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, threshold,
+                             record, out_q, out_v, out_qdd, out_tau, summary)
     stride = 2 if rk4 else 1
     sampled = hold > 0
     period = hold * dt
@@ -295,8 +416,6 @@ def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, pl
                 return 1, k + 1, 5 + c
     return 0, n_steps, 0
 
-
-PARAM_L3 = 58  # index of L3 in layout.PARAMETER_NAMES (checked by the tests)
 
 
 @njit(cache=True, parallel=True)
