@@ -48,7 +48,7 @@ def cache_dir() -> Path:
     try:  # numba may already be imported by someone else: its config reads the variable only once
         from numba.core import config
 
-        config.CACHE_DIR = str(base)
+        config.CACHE_DIR = str(base)  # type: ignore[attr-defined]
     except ImportError:  # pragma: no cover - numba is a core dependency
         pass
     return base

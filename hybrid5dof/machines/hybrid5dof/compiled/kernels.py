@@ -35,7 +35,7 @@ loop_mass_bias = _jit(gen.loop_mass_bias)
 
 
 @_jit
-def _solve(M, b, out, L, y):  # type: ignore[no-untyped-def]
+def _solve(M, b, out, L, y):
     """out = M⁻¹ b for a symmetric positive definite 5×5 M (Cholesky into L, M untouched; y scratch)."""
     for j in range(5):
         s = M[j, j]
@@ -61,7 +61,7 @@ def _solve(M, b, out, L, y):  # type: ignore[no-untyped-def]
 
 
 @_jit
-def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, share, a):  # type: ignore[no-untyped-def]
+def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h, W, share, a):
     """τ (5,) and ẋ of the controller at reference row i (laws of hybrid5dof.control).
 
     With ``share`` (computed torque on a model equal to the plant), ``M`` (5×5) and ``h`` (5,) receive
@@ -153,7 +153,7 @@ def _control(kind, cp, i, q, v, x, rq, rqd, rqdd, pc, fc, cloop, tau, xdot, M, h
 
 
 @_jit
-def _plant(q, v, tau, pp, fp, ploop, acc, M, h, rhs, y, L, shared):  # type: ignore[no-untyped-def]
+def _plant(q, v, tau, pp, fp, ploop, acc, M, h, rhs, y, L, shared):
     """q̈ of the plant: M(q) q̈ = τ − τ_f(v) − h(q, v); ``shared``: M, h hold the plant's already."""
     if not shared:
         if ploop:  # the wrapper function cost ~0.7 µs per call: called directly
@@ -174,7 +174,7 @@ PARAM_L3 = 58  # index of L3 in layout.PARAMETER_NAMES (checked by the tests)
 
 
 @_jit
-def _ct_stage(i, q, v, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs):  # type: ignore[no-untyped-def]
+def _ct_stage(i, q, v, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs):
     """One stage of continuous computed torque: τ at (q, q̇) and the plant's q̈ (everything in one call)."""
     for j in range(5):  # a = (q̈d + Kd q̇d + Kp qd) − (Kp q + Kd q̇), grouped like the controller
         a[j] = (rqdd[i, j] + cp[5 + j] * rqd[i, j] + cp[j] * rq[i, j]) - (cp[j] * q[j] + cp[5 + j] * v[j])
@@ -208,7 +208,7 @@ def _ct_stage(i, q, v, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M
 
 
 @_jit
-def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, threshold,  # type: ignore[no-untyped-def]
+def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, threshold,
                   record, out_q, out_v, out_qdd, out_tau, summary):
     """:func:`integrate` for continuous computed torque (no controller state): the benchmark's hot path,
     one call per stage (≈1.7× faster than the general loop here, the same bits)."""
@@ -289,7 +289,7 @@ def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n
 
 
 @_jit
-def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, hold,  # type: ignore[no-untyped-def]
+def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, hold,
               threshold, record, out_q, out_v, out_qdd, out_tau, summary):
     """Integrate one run; returns (status, step, component).
 
@@ -419,7 +419,7 @@ def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, pl
 
 
 @njit(cache=True, parallel=True)
-def integrate_batch(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pps, fps, ploop, dt, n_steps, rk4,  # type: ignore[no-untyped-def]
+def integrate_batch(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pps, fps, ploop, dt, n_steps, rk4,
                     hold, threshold, summaries, status, full, out_q, out_v, out_qdd, out_tau):
     """:func:`integrate` for each plant row of ``pps`` (N, P) / ``fps`` (N, 11), in parallel.
 

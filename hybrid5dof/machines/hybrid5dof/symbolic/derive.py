@@ -259,7 +259,7 @@ def _christoffel(M: sp.Matrix, q: Any, dq: Any) -> sp.Matrix:
     return C
 
 
-def _potential(transforms: list[sp.Matrix], p: dict[str, sp.Symbol]) -> Any:
+def _potential(transforms: Any, p: dict[str, sp.Symbol]) -> Any:
     V = sp.Integer(0)
     for i in range(_N):
         m, mc, _ = _link_parameters(p, i)

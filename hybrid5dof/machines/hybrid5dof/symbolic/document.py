@@ -168,7 +168,9 @@ def _display(body: str, width: int = 260) -> str:
 
 def _breakable(body: str, width: int = 260) -> str:
     """Split a long LaTeX equation at top-level ``+``/``-`` signs into multline rows of about ``width`` chars."""
-    rows, current, depth = [], [], 0
+    rows: list[str] = []
+    current: list[str] = []
+    depth = 0
     length = 0
     for index, char in enumerate(body):
         depth += (char in "{(" and 1) or 0
