@@ -223,8 +223,14 @@ def as_times(t: Any) -> tuple[Array, bool]:
     """Return ``t`` as a finite 1-D float array [s] and whether it was an array.
 
     Raises:
-        InvalidInput: ``t`` is not a scalar or a 1-D array, or holds NaN/inf.
+        InvalidInput: ``t`` is not a scalar or a 1-D array, or holds NaN/inf, a string, a bool or a
+            complex number.
     """
+    if type(t) is not float and not (isinstance(t, np.ndarray) and t.dtype.kind in _REAL_KINDS):
+        refused = _refused_entry(t)  # a Python float (the hot path) skips this walk
+        if refused is not None:
+            raise InvalidInput(f"t must be a number or a 1-D array of times in s, got {t!r:.80} (strings, bools "
+                               "and complex numbers are refused)")
     try:
         times = np.asarray(t, dtype=float)
     except (TypeError, ValueError) as exc:

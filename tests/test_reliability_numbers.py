@@ -159,3 +159,20 @@ def test_sampling_a_trajectory_too_finely_is_refused_before_allocating(robot, dt
     with pytest.raises(InvalidInput, match="use a larger dt"):
         check(robot, saddle, dt=dt)
     assert saddle.times(1e-3).shape == (12001,)  # 12 s every ms: fine
+
+
+@pytest.mark.parametrize("t", ["0.5", True, 0.5 + 0j, [0.0, "1.0"], np.array([0.0, 1.0j]), np.array(["0.1"])])
+def test_trajectory_times_refuse_strings_bools_and_complex(t):
+    from hybrid5dof import trajectory
+
+    with pytest.raises(InvalidInput, match="t must be a number or a 1-D array of times in s.*are refused"):
+        trajectory.saddle().joint(t)
+
+
+def test_trajectory_times_of_every_real_type_pass():
+    from hybrid5dof import trajectory
+
+    saddle = trajectory.saddle()
+    expected = saddle.joint(np.array([0.0, 0.5])).q
+    for t in ([0, 0.5], (0.0, 0.5), np.array([0.0, 0.5], dtype=np.float32), [np.int64(0), np.float64(0.5)]):
+        np.testing.assert_allclose(saddle.joint(t).q, expected, rtol=1e-7)
