@@ -212,3 +212,27 @@ def test_ik_warns_about_angles_that_look_like_degrees(capsys, flags, warned):
     assert main(["ik", "0", "-1.0", "-1.6", *flags]) == 0
     err = capsys.readouterr().err
     assert (f"warning: {warned}" in err) if warned else err == ""
+
+
+@pytest.mark.parametrize(("module", "extra"), [("sympy", "symbolic"), ("dask.distributed", "studies"),
+                                               ("pyarrow", "studies")])
+def test_a_missing_optional_dependency_names_its_extra(capsys, monkeypatch, module, extra):
+    import hybrid5dof.cli.info as info
+
+    def missing(*args, **kwargs):
+        raise ModuleNotFoundError(f"No module named {module!r}", name=module)
+
+    monkeypatch.setattr(info, "summary", missing)
+    assert main(["info"]) == 1
+    assert f"pip install 'hybrid5dof[{extra}]'" in _one_line_error(capsys, "info")
+
+
+def test_a_missing_core_module_keeps_its_traceback(monkeypatch):
+    import hybrid5dof.cli.info as info
+
+    def broken(*args, **kwargs):
+        raise ModuleNotFoundError("No module named 'hybrid5dof.nowhere'", name="hybrid5dof.nowhere")
+
+    monkeypatch.setattr(info, "summary", broken)
+    with pytest.raises(ModuleNotFoundError):
+        main(["info"])

@@ -40,6 +40,11 @@ class _Parser(argparse.ArgumentParser):
 _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-inf(inity)?$", re.IGNORECASE)
 
 
+#: Optional dependencies (top-level module → the pyproject extra that installs it).
+_EXTRAS = {"sympy": "symbolic", "dask": "studies", "distributed": "studies", "pandas": "studies",
+           "pyarrow": "studies", "mujoco": "bench", "example_robot_data": "examples"}
+
+
 class _Terminated(BaseException):
     """Raised in the main thread by SIGTERM/SIGHUP so that ``with`` blocks (a viewer's server) clean up."""
 
@@ -91,7 +96,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     Exit codes: 0 success; 2 bad input (a :class:`ValueError` of the toolkit, an output that cannot be
     written: :class:`~hybrid5dof.errors.OutputError`, or argparse's usage errors); 1 any other toolkit
     error, an operating-system error or running out of memory; 130 Ctrl+C; 128 + N signal N (SIGTERM,
-    SIGHUP), after cleaning up (a viewer's server is stopped). Errors print one line, no traceback.
+    SIGHUP), after cleaning up (a viewer's server is stopped). Errors print one line, no traceback;
+    a missing optional dependency names the extra that installs it.
     """
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -117,6 +123,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     except MemoryError:
         print(f"{prefix} out of memory (ask for fewer samples or steps; see HYBRID5DOF_MEMORY_LIMIT)",
+              file=sys.stderr)
+        return 1
+    except ModuleNotFoundError as exc:
+        extra = _EXTRAS.get((exc.name or "").partition(".")[0])
+        if extra is None:  # not an optional dependency: a broken install or a bug, keep the traceback
+            raise
+        print(f"{prefix} this needs the optional package {exc.name!r}: pip install 'hybrid5dof[{extra}]'",
               file=sys.stderr)
         return 1
     except KeyboardInterrupt:
