@@ -101,11 +101,69 @@ def generate_source() -> str:
          ["q", "v", "p", "M", "h"], _matrix(model.M + extra_m, "M")[0] + loop_bias,
          _matrix(model.M + extra_m, "M")[1] + [f"h[{i}]" for i in range(5)], {"q": q, "v": dq, "p": p}),
     ]
-    names = ", ".join(f'"{f[0]}"' for f in functions)
+    bodies = {name: _function(name, doc, args, exprs, targets, symbols)
+              for name, doc, args, exprs, targets, symbols in functions}
+    stages = {"ct_stage": ("mass_bias", "serial chain"), "loop_ct_stage": ("loop_mass_bias", "closed loop")}
+    names = ", ".join(f'"{name}"' for name in [*bodies, *stages])
     parts = [_HEADER.format(names=names)]
-    for name, doc, args, exprs, targets, symbols in functions:
-        parts.append("\n\n" + _function(name, doc, args, exprs, targets, symbols))
+    parts += ["\n\n" + text for text in bodies.values()]
+    for name, (source, what) in stages.items():
+        parts.append("\n\n" + _stage(name, what, bodies[source]))
     return "".join(parts)
+
+
+_STAGE_HEAD = '''def {name}(i, q, v, cp, p, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs):
+    """One stage of computed torque on a model equal to the plant ({what}), all in one function.
+
+    a = (q̈d + Kd q̇d + Kp qd) − (Kp q + Kd q̇) at reference row i (cp = [Kp, Kd]); τ = M a + h + τ_f,model;
+    M q̈ = τ − h − τ_f,plant solved by Cholesky into acc. The closed form is written out here (not
+    called): a call per stage cost more than the arithmetic.
+    """
+    for j in range(5):
+        a[j] = (rqdd[i, j] + cp[5 + j] * rqd[i, j] + cp[j] * rq[i, j]) - (cp[j] * q[j] + cp[5 + j] * v[j])
+'''
+
+_STAGE_TAIL = '''    for j in range(5):
+        s = 0.0
+        for k in range(5):
+            s += M[j, k] * a[k]
+        model_effort = fc[j] * v[j]
+        if fc[5 + j] != 0.0:
+            model_effort += fc[5 + j] * math.tanh(v[j] / fc[10])
+        plant_effort = fp[j] * v[j]
+        if fp[5 + j] != 0.0:
+            plant_effort += fp[5 + j] * math.tanh(v[j] / fp[10])
+        tau[j] = (s + h[j]) + model_effort
+        rhs[j] = (tau[j] - h[j]) - plant_effort
+    for j in range(5):
+        s = M[j, j]
+        for k in range(j):
+            s -= L[j, k] * L[j, k]
+        d = math.sqrt(s)
+        L[j, j] = d
+        for r in range(j + 1, 5):
+            s = M[r, j]
+            for k in range(j):
+                s -= L[r, k] * L[j, k]
+            L[r, j] = s / d
+    for r in range(5):
+        s = rhs[r]
+        for k in range(r):
+            s -= L[r, k] * y[k]
+        y[r] = s / L[r, r]
+    for r in range(4, -1, -1):
+        s = y[r]
+        for k in range(r + 1, 5):
+            s -= L[k, r] * acc[k]
+        acc[r] = s / L[r, r]
+'''
+
+
+def _stage(name: str, what: str, mass_bias_text: str) -> str:
+    """A computed-torque stage with the closed form of ``mass_bias_text`` written into its body."""
+    lines = mass_bias_text.splitlines()
+    body = "\n".join(lines[2:])  # drop the def line and the one-line docstring
+    return _STAGE_HEAD.format(name=name, what=what) + body + "\n" + _STAGE_TAIL
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -32,6 +32,8 @@ rnea = _jit(gen.rnea)
 gravity = _jit(gen.gravity)
 mass_bias = _jit(gen.mass_bias)
 loop_mass_bias = _jit(gen.loop_mass_bias)
+ct_stage = _jit(gen.ct_stage)  # computed torque with plant = model: the closed form written into the stage
+loop_ct_stage = _jit(gen.loop_ct_stage)
 
 
 @_jit
@@ -237,7 +239,12 @@ def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n
             summary[j, c] = 0.0
     for k in range(n_steps + 1):
         i = stride * k
-        _ct_stage(i, q, v, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
+        if share and cloop:
+            loop_ct_stage(i, q, v, cp, pc, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
+        elif share:
+            ct_stage(i, q, v, cp, pc, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
+        else:
+            _ct_stage(i, q, v, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
         finite = True
         for c in range(5):
             if not (math.isfinite(acc[c]) and math.isfinite(tau[c])):
@@ -267,8 +274,14 @@ def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n
                 for c in range(5):
                     qs[c] = q[c] + scale * kq[stage - 1, c]
                     vs[c] = v[c] + scale * kv[stage - 1, c]
-                _ct_stage(i + (2 if stage == 3 else 1), qs, vs, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd,
-                          rqdd, M, h, a, tau, acc, L, y, rhs)
+                row = i + (2 if stage == 3 else 1)
+                if share and cloop:
+                    loop_ct_stage(row, qs, vs, cp, pc, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
+                elif share:
+                    ct_stage(row, qs, vs, cp, pc, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
+                else:
+                    _ct_stage(row, qs, vs, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M, h, a, tau, acc,
+                              L, y, rhs)
                 for c in range(5):
                     kq[stage, c] = vs[c]
                     kv[stage, c] = acc[c]
