@@ -28,14 +28,27 @@ class CompiledBackend:
 
     name = "compiled"
 
+    def __init__(self) -> None:
+        # the plan why_not made, for the integrate call that follows it (used once: a model edited
+        # between two simulate calls is checked again)
+        self._pending: tuple[tuple[Any, ...], Plan] | None = None
+
     def why_not(self, robot: Any, plant: Any, controller: Any, *, closed_loop: bool = False,
                 disturbance: Any = None, **_: Any) -> str | None:
         """``None`` if the compiled loop reproduces this run, else what is not supported (one sentence)."""
         try:
-            plan(robot, plant, controller, closed_loop=closed_loop, disturbance=disturbance)
+            setup = plan(robot, plant, controller, closed_loop=closed_loop, disturbance=disturbance)
         except Unsupported as exc:
             return str(exc)
+        self._pending = ((robot, plant, controller, closed_loop, disturbance), setup)
         return None
+
+    def _plan(self, robot: Any, plant: Any, controller: Any, closed_loop: bool, disturbance: Any) -> Plan:
+        pending, self._pending = self._pending, None
+        current = (robot, plant, controller, closed_loop, disturbance)
+        if pending is not None and all(a is b for a, b in zip(pending[0], current, strict=True)):
+            return pending[1]
+        return plan(robot, plant, controller, closed_loop=closed_loop, disturbance=disturbance)
 
     def integrate(self, robot: Any, plant: Any, controller: Any, *, integrator: str, closed_loop: bool,
                   hold_every: int, dt: float, n_steps: int, threshold: float, q0: Array, v0: Array, x0: Array,
@@ -48,7 +61,7 @@ class CompiledBackend:
         """
         from .cache import load_kernels
 
-        setup = plan(robot, plant, controller, closed_loop=closed_loop, disturbance=disturbance)
+        setup = self._plan(robot, plant, controller, closed_loop, disturbance)
         kernels = load_kernels()
         out = [np.empty((n_steps + 1, 5)) for _ in range(4)]
         summary = np.empty((4, 5))
