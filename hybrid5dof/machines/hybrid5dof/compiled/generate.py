@@ -103,12 +103,11 @@ def generate_source() -> str:
     ]
     bodies = {name: _function(name, doc, args, exprs, targets, symbols)
               for name, doc, args, exprs, targets, symbols in functions}
-    stages = {"ct_stage": ("mass_bias", "serial chain"), "loop_ct_stage": ("loop_mass_bias", "closed loop")}
-    names = ", ".join(f'"{name}"' for name in [*bodies, *stages])
+    names = ", ".join(f'"{name}"' for name in [*bodies, "ct_stage", "ct_stage_perturbed"])
     parts = [_HEADER.format(names=names)]
     parts += ["\n\n" + text for text in bodies.values()]
-    for name, (source, what) in stages.items():
-        parts.append("\n\n" + _stage(name, what, bodies[source]))
+    parts.append("\n\n" + _stage("ct_stage", "serial chain", bodies["mass_bias"]))
+    parts.append("\n\n" + _perturbed_stage(bodies["rnea"], bodies["mass_bias"]))
     return "".join(parts)
 
 
@@ -157,6 +156,46 @@ _STAGE_TAIL = '''    for j in range(5):
             s -= L[k, r] * acc[k]
         acc[r] = s / L[r, r]
 '''
+
+
+_PERTURBED_HEAD = '''def ct_stage_perturbed(i, q, v, cp, pc, pp, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs):
+    """One stage of computed torque on the serial model ``pc`` driving another serial plant ``pp``.
+
+    τ = RNEA_model(q, q̇, a) + τ_f,model, then M_plant q̈ = τ − h_plant − τ_f,plant (Cholesky); both closed
+    forms are written out here (a call per stage cost more than the arithmetic).
+    """
+    for j in range(5):
+        a[j] = (rqdd[i, j] + cp[5 + j] * rqd[i, j] + cp[j] * rq[i, j]) - (cp[j] * q[j] + cp[5 + j] * v[j])
+'''
+
+
+def _body(text: str, renames: dict[str, str]) -> str:
+    """The body of a generated function (def line and docstring dropped), arrays renamed."""
+    import re
+
+    body = "\n".join(text.splitlines()[2:])
+    for old, new in renames.items():
+        body = re.sub(rf"\b{old}\[", f"{new}[", body)
+    return body + "\n"
+
+
+def _perturbed_stage(rnea_text: str, mass_bias_text: str) -> str:
+    """Computed torque on one parameter vector, the plant on another: RNEA and M, h written in sequence."""
+    friction = '''    for j in range(5):
+        model_effort = fc[j] * v[j]
+        if fc[5 + j] != 0.0:
+            model_effort += fc[5 + j] * math.tanh(v[j] / fc[10])
+        tau[j] += model_effort
+'''
+    tail = _STAGE_TAIL[_STAGE_TAIL.index("    for j in range(5):\n        s = M[j, j]"):]
+    plant = '''    for j in range(5):
+        plant_effort = fp[j] * v[j]
+        if fp[5 + j] != 0.0:
+            plant_effort += fp[5 + j] * math.tanh(v[j] / fp[10])
+        rhs[j] = (tau[j] - h[j]) - plant_effort
+'''
+    return (_PERTURBED_HEAD + _body(rnea_text, {"p": "pc", "out": "tau"}) + friction
+            + _body(mass_bias_text, {"p": "pp"}) + plant + tail)
 
 
 def _stage(name: str, what: str, mass_bias_text: str) -> str:

@@ -32,8 +32,9 @@ rnea = _jit(gen.rnea)
 gravity = _jit(gen.gravity)
 mass_bias = _jit(gen.mass_bias)
 loop_mass_bias = _jit(gen.loop_mass_bias)
-ct_stage = _jit(gen.ct_stage)  # computed torque with plant = model: the closed form written into the stage
-loop_ct_stage = _jit(gen.loop_ct_stage)
+# computed torque with the closed forms written into the stage: plant = model, and a perturbed serial plant
+ct_stage = _jit(gen.ct_stage)
+ct_stage_perturbed = _jit(gen.ct_stage_perturbed)
 
 
 @_jit
@@ -218,6 +219,8 @@ def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n
     for c in range(pp.size):
         if pc[c] != pp[c]:
             share = False
+    # the fused stages of the serial chain: 1 plant = model, 2 another serial plant; 0 the general stage
+    fused = 0 if (cloop or ploop) else (1 if share else 2)
     stride = 2 if rk4 else 1
     q = q0.copy()
     v = v0.copy()
@@ -239,10 +242,10 @@ def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n
             summary[j, c] = 0.0
     for k in range(n_steps + 1):
         i = stride * k
-        if share and cloop:
-            loop_ct_stage(i, q, v, cp, pc, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
-        elif share:
+        if fused == 1:
             ct_stage(i, q, v, cp, pc, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
+        elif fused == 2:
+            ct_stage_perturbed(i, q, v, cp, pc, pp, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
         else:
             _ct_stage(i, q, v, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
         finite = True
@@ -275,10 +278,10 @@ def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n
                     qs[c] = q[c] + scale * kq[stage - 1, c]
                     vs[c] = v[c] + scale * kv[stage - 1, c]
                 row = i + (2 if stage == 3 else 1)
-                if share and cloop:
-                    loop_ct_stage(row, qs, vs, cp, pc, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
-                elif share:
+                if fused == 1:
                     ct_stage(row, qs, vs, cp, pc, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
+                elif fused == 2:
+                    ct_stage_perturbed(row, qs, vs, cp, pc, pp, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs)
                 else:
                     _ct_stage(row, qs, vs, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M, h, a, tau, acc,
                               L, y, rhs)
