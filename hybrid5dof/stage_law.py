@@ -54,8 +54,15 @@ def stage_law(controller: Controller, q_rows: Array, qd_rows: Array, qdd_rows: A
     compute = controller.compute
     check_output(controller, compute(0.0, q0, v0, JointSample(q_rows[0], qd_rows[0], qdd_rows[0]), x0), 0.0)
 
+    # each row is wrapped once: RK4's two middle stages share a row, and a step's last stage is
+    # the next step's first (the sample is immutable, so sharing it is safe)
+    last_row, last_reference = -1, None
+
     def law(t: float, i: int, q: Array, v: Array, x: Array) -> tuple[Array, Array]:
-        return compute(t, q, v, JointSample(q_rows[i], qd_rows[i], qdd_rows[i]), x)
+        nonlocal last_row, last_reference
+        if i != last_row:
+            last_row, last_reference = i, JointSample(q_rows[i], qd_rows[i], qdd_rows[i])
+        return compute(t, q, v, last_reference, x)
 
     return law
 

@@ -60,18 +60,14 @@ class ComputedTorque(Controller):
     def compute(self, t: float, q: Array, v: Array, reference: Any, x: Array) -> tuple[Array, Array]:
         """Efforts ``τ = M a + C q̇ + g + τ_f(q̇)`` (one RNEA pass; ``τ_f``: the model's friction), shape (nv,)."""
         a = reference.qdd + self.kd * (reference.qd - v) + self.kp * (reference.q - q)
-        return self._inverse_dynamics(q, v, a), _NO_STATE
-
-    def _inverse_dynamics(self, q: Array, v: Array, a: Array) -> Array:
-        """``robot.inverse_dynamics(q, v, a)`` [N or N·m], (nv,); for a plain Robot, RNEA + friction directly."""
         robot = self.robot
         if not self._direct:
-            return np.asarray(robot.inverse_dynamics(q, v, a), dtype=float)
-        tau = pin.rnea(robot.model, self._data, q, v, a)
+            return np.asarray(robot.inverse_dynamics(q, v, a), dtype=float), _NO_STATE
+        tau = pin.rnea(robot.model, self._data, q, v, a)  # = robot.inverse_dynamics without its input checks
         friction = robot.friction
         if not friction.is_zero:
             tau += friction.torque(v)
-        return tau
+        return tau, _NO_STATE
 
     def describe(self) -> dict[str, Any]:
         """Name and gains."""
