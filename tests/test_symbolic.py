@@ -147,3 +147,11 @@ def test_bad_input_is_refused():
         symbolic.mass_matrix([0.0, 0.0, np.nan, 0.0, 0.0])
     with pytest.raises(InvalidInput, match="frame"):
         symbolic.jacobian(np.zeros(5), frame="world")
+
+
+def test_short_import_path_reexports_the_evaluators():
+    import hybrid5dof.symbolic as short
+
+    q = np.array([0.2, 0.1, 0.3, -0.4, 0.5])
+    assert np.array_equal(short.mass_matrix(q), symbolic.mass_matrix(q))
+    assert set(short.__all__) == set(symbolic.__all__)
