@@ -38,12 +38,14 @@ def _forbid_sampling(monkeypatch: pytest.MonkeyPatch) -> None:
     """Make any workspace sampling fail the test: the checks must come before it."""
     import importlib
 
-    for module in ("hybrid5dof.workspace", "hybrid5dof.machines.hybrid5dof.workspace"):
-        try:
-            target = importlib.import_module(module)
+    modules = []
+    for name in ("hybrid5dof.workspace", "hybrid5dof.machines.hybrid5dof.workspace"):
+        try:  # every module imported before any is patched: none may bind the stand-in at its import
+            modules.append(importlib.import_module(name))
         except ImportError:
             continue
-        monkeypatch.setattr(target, "sample_workspace", lambda *a, **k: pytest.fail("sampled before the check"),
+    for module in modules:
+        monkeypatch.setattr(module, "sample_workspace", lambda *a, **k: pytest.fail("sampled before the check"),
                             raising=False)
 
 
