@@ -27,7 +27,7 @@ import hybrid5dof
 from hybrid5dof import control, trajectory
 from hybrid5dof.simulation import simulate
 
-REPEATS = 3
+REPEATS = 5
 
 
 class UserComputedTorque(control.Controller):
