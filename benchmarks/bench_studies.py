@@ -6,9 +6,9 @@ extrapolated to ``--target-plants`` (1000) for:
 
 * the local process pool with 1 and 2 workers (the scaling with workers);
 * an embedded Dask ``LocalCluster`` with 1 and 2 workers (its start-up reported apart);
-* in this process through the compiled ``simulate_batch`` when the package does not export it yet
-  (``hybrid5dof.machines.hybrid5dof.compiled``, patched in here only: worker processes cannot see
-  that patch, so the pool and Dask rows use whatever ``hybrid5dof`` exports).
+* in this process (``executor="serial"``) through the compiled ``simulate_batch`` (patched in from
+  ``hybrid5dof.machines.hybrid5dof.compiled`` if the package does not export it; worker processes
+  cannot see such a patch, so the pool and Dask rows use whatever ``hybrid5dof`` exports).
 
 Target, with the compiled backend's ``hybrid5dof.simulate_batch``: 1000 plants in ≤ 30 s on 2
 cores. Without it each point is one ``simulate`` call (≈ 0.5 s for the 12 s saddle). On a shared
@@ -36,13 +36,13 @@ TARGET_S = 30.0
 
 
 def _run(label: str, plants: int, target: int, **options: object) -> float:
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     table = monte_carlo(plants, mass_error=0.2, seed=1, progress=False, **options)  # type: ignore[arg-type]
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     failed = int((table["error"] != "").sum())
     rate = plants / wall
-    print(f"{label:<34} {wall:8.2f} s  {rate:7.2f} points/s  → {target} plants ≈ {target / rate:7.1f} s"
-          f"{'' if not failed else f'  ({failed} failed)'}")
+    print(f"{label:<38} {wall:8.2f} s  {rate:7.2f} points/s  → {target} plants ≈ {target / rate:7.1f} s"
+          f"  (this process's CPU {cpu:.2f} s){'' if not failed else f'  ({failed} failed)'}")
     return rate
 
 
@@ -68,13 +68,16 @@ def main() -> None:
         print(f"scaling 1 → 2 workers: pool {rates['pool 2'] / rates['pool 1']:.2f}×")
     if "dask" in args.configs:
         _dask(n, target, options, rates)
-    if "compiled" in args.configs and not hasattr(hybrid5dof, "simulate_batch"):
-        try:
-            from hybrid5dof.machines.hybrid5dof.compiled.batch import simulate_batch
-        except ImportError as exc:
-            print(f"compiled backend not available: {exc}")
-        else:
-            hybrid5dof.simulate_batch = simulate_batch  # type: ignore[attr-defined]
+    if "compiled" in args.configs:
+        if not hasattr(hybrid5dof, "simulate_batch"):
+            try:
+                from hybrid5dof.machines.hybrid5dof.compiled.batch import simulate_batch
+            except ImportError as exc:
+                print(f"compiled backend not available: {exc}")
+                simulate_batch = None
+            if simulate_batch is not None:
+                hybrid5dof.simulate_batch = simulate_batch  # type: ignore[attr-defined]
+        if hasattr(hybrid5dof, "simulate_batch"):
             _run("in-process warm-up (numba cache)", 2, target, executor="serial", duration=0.01)
             rates["compiled 1"] = _run("in-process, simulate_batch (compiled)", n, target, executor="serial",
                                        chunk_size=64, **options)

@@ -37,28 +37,31 @@ def prefill(record: Any) -> None:
         getattr(record, name).fill(np.nan)
 
 
-def _first_bad_state(record: Any, threshold: float) -> int | None:
-    """First row whose q, v, q̈ or τ is non-finite or whose q, v exceeds ``threshold``, else ``None``."""
-    states = record.states
+def _first_bad_state(record: Any, threshold: float, rows: int | None = None) -> int | None:
+    """First row (of the first ``rows``, default all) whose q, v, q̈ or τ is non-finite or whose q, v
+    exceeds ``threshold``, else ``None``."""
+    states, qdd, tau = record.states[:rows], record.qdd[:rows], record.tau[:rows]
     with np.errstate(invalid="ignore"):
         bad = (~np.isfinite(states).all(axis=1) | (np.abs(states) > threshold).any(axis=1)
-               | ~np.isfinite(record.qdd).all(axis=1) | ~np.isfinite(record.tau).all(axis=1))
+               | ~np.isfinite(qdd).all(axis=1) | ~np.isfinite(tau).all(axis=1))
     rows = np.flatnonzero(bad)
     return int(rows[0]) if rows.size else None
 
 
-def first_invalid_row(robot: Any, record: Any, threshold: float) -> tuple[int, str] | None:
+def first_invalid_row(robot: Any, record: Any, threshold: float, *, checked: bool = False) -> tuple[int, str] | None:
     """The first recorded sample that is not a valid state, with the reason, else ``None``.
 
     Args:
         robot: the simulated robot; its machine hooks decide the valid region.
         record: the recorder (``states`` (N, 2nv), ``q`` (N, nq), ``qdd``, ``tau`` (N, nv)).
         threshold: the divergence bound on |q|, |v| (SI).
+        checked: every row after the first is known finite and within ``threshold`` (a loop that checked
+            each step and finished, e.g. the compiled kernel): only the first row and the valid region are scanned.
 
     Returns:
         ``(row, reason)``: ``reason`` names the joint (from the hook) or says the state diverged.
     """
-    end = _first_bad_state(record, threshold)
+    end = _first_bad_state(record, threshold, rows=1 if checked else None)
     stop = record.q.shape[0] if end is None else end
     hooks = hooks_of(robot)
     outside = hooks.first_outside_valid_region(record.q[:stop]) if stop > 0 else None

@@ -237,7 +237,8 @@ def simulate(
     finally:
         if bar is not None:
             bar.close()
-    invalid = first_invalid_row(robot, record, threshold)  # e.g. past the hybrid's φ2 singularity
+    # e.g. past the hybrid's φ2 singularity (the compiled kernel checked finiteness and the threshold at every step)
+    invalid = first_invalid_row(robot, record, threshold, checked=model is None)
     if invalid is not None:
         error = region_error(invalid[0], invalid[1], t, integrator)
         with_partial_history(error, invalid[0], partial, record)

@@ -206,6 +206,25 @@ def test_batch_results_equal_single_runs(robots, trajectory):
     assert results[1].max_error[2] > results[0].max_error[2]  # the heavier ram sags more
 
 
+def test_batch_metrics_without_histories_equal_the_history_summaries(robots, trajectory):
+    # the kernel's tool error (closed-form tool point) against History.summary's (numpy FK of the recorded q)
+    robot = robots["reference"]
+    controller = ComputedTorque(robot)
+    plants = [HEAVY, mass_perturbed(hybrid5dof.REFERENCE, -0.15), mass_perturbed(hybrid5dof.REFERENCE, 0.07)]
+    results = simulate_batch(robot, trajectory, controller, 1e-3, plants=plants, duration=0.3)
+    for params, result in zip(plants, results, strict=True):
+        assert result.history is None
+        single = hybrid5dof.simulate(robot, trajectory, controller, plant=hybrid5dof.load(params), duration=0.3,
+                                     backend="compiled").summary()
+        batch = result.summary()
+        assert batch["joints"] == single["joints"]
+        for key in ("max_tool_error_m", "rms_tool_error_m", "max_error_overall", "rms_error_overall"):
+            assert batch[key] == pytest.approx(single[key], rel=1e-12, abs=0), key
+        for key in ("max_error", "rms_error", "peak_tau", "peak_screw_force_N"):
+            assert np.allclose(batch[key], single[key], rtol=1e-12, atol=0), key
+        assert batch["max_tool_error_m"] > 1e-4  # a perturbed plant leaves the path: the check has teeth
+
+
 def test_batch_refuses_bad_plants(robots, trajectory):
     with pytest.raises(InvalidInput, match="plants"):
         simulate_batch(robots["reference"], trajectory, ComputedTorque(robots["reference"]), plants=[])

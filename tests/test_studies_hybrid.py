@@ -81,11 +81,12 @@ def test_monte_carlo_rows_match_a_direct_simulation_of_the_same_plant():
     controller = hybrid5dof.control.ComputedTorque(robot)
     summary = hybrid5dof.simulate(robot, path, controller, 1e-3, plant=hybrid5dof.load(plant), duration=0.2).summary()
     row = table.iloc[1]
-    assert row["max_tool_error_m"] == summary["max_tool_error_m"]
-    assert row["rms_tool_error_m"] == summary["rms_tool_error_m"]
+    # the batch computes the tool error in its kernel (closed-form tool point), the History with numpy
+    assert row["max_tool_error_m"] == pytest.approx(summary["max_tool_error_m"], rel=1e-12, abs=0)
+    assert row["rms_tool_error_m"] == pytest.approx(summary["rms_tool_error_m"], rel=1e-12, abs=0)
     for j, name in enumerate(robot.joint_names):
-        assert row[f"peak_tau_{name}"] == summary["peak_tau"][j]
-    assert row["peak_screw_force_N"] == max(summary["peak_screw_force_N"])
+        assert row[f"peak_tau_{name}"] == pytest.approx(summary["peak_tau"][j], rel=1e-12, abs=0)
+    assert row["peak_screw_force_N"] == pytest.approx(max(summary["peak_screw_force_N"]), rel=1e-12, abs=0)
     assert row["feasible"] and row["first_violation"] == "" and row["error"] == ""
     p = REFERENCE  # the workspace by hand: L1 (sin φ2max − sin φ2min) Δφ1 Δφ3
     volume = p.L1 * (math.sin(p.q_upper[1]) - math.sin(p.q_lower[1])) * (p.q_upper[0] - p.q_lower[0]) * (

@@ -37,7 +37,8 @@ class Saddle(CartesianTrajectory):
 
     def _task(self, times: Array) -> TaskSample:
         w = _SADDLE_OMEGA
-        x, xd, xdd = 0.35 * np.sin(w * times), 0.35 * w * np.cos(w * times), -0.35 * w * w * np.sin(w * times)
+        s, c = np.sin(w * times), np.cos(w * times)  # once each: a simulation asks for ~2·10⁴ rows per call
+        x, xd, xdd = 0.35 * s, 0.35 * w * c, -0.35 * w * w * s
         y, yd, ydd = -0.1 * times - 0.4, np.full_like(times, -0.1), np.zeros_like(times)
         e = y + 1.0
         z = -(x * x / 0.15 - e * e / 0.2) / 4.0 - 2.0

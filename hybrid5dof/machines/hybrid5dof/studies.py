@@ -38,8 +38,6 @@ TRAJECTORIES = ("saddle", "lissajous")
 #: Controllers built without the registry (``hybrid5dof.control.registry``, when present, decides).
 CONTROLLERS = ("computed-torque", "pd-gravity", "sliding-mode", "joint-pid")
 _DEFAULT_DT, _STIFF_DT = 1e-3, 1e-4
-#: Plants per ``simulate_batch`` call when it must return Histories (12 s at 1 kHz: ≈ 6 MB per plant).
-_HISTORY_BATCH = 8
 #: Configurations per second of path at which the manipulability is evaluated (20 Hz: the saddle's
 #: features last seconds; every sample would cost more than the simulation).
 _MANIPULABILITY_RATE = 20.0
@@ -155,8 +153,9 @@ def _metrics(summary: dict[str, Any]) -> dict[str, Any]:
 def _batch_columns(result: Any) -> dict[str, Any]:
     """A row's simulation columns from one ``simulate_batch`` result.
 
-    Accepted: a History (``.summary()``), a summary dict, or a result with ``.diverged`` (a message or
-    ``None``) and ``.history``; a divergence reads as :func:`hybrid5dof.simulate`'s would.
+    Accepted: a ``BatchResult`` or a History (``.summary()`` under History.summary's keys), a summary
+    dict, or a result with ``.diverged`` (a message or ``None``) and ``.history``; a divergence reads as
+    :func:`hybrid5dof.simulate`'s would.
     """
     if isinstance(result, BaseException):
         return {"error": error_message(result)}
@@ -180,12 +179,8 @@ def _batched(batch: Any, robot: Any, path: Any, controller: Any, dt: float, plan
     if not all(name in accepted or not value for name, value in options.items()):
         return None
     kwargs = {name: value for name, value in options.items() if name in accepted}
-    size = len(plants)
-    if "histories" in accepted:  # the tool error needs the run's History (~0.5 kB per sample and plant)
-        kwargs["histories"], size = True, _HISTORY_BATCH
-    try:
-        results = [r for i in range(0, len(plants), size)
-                   for r in batch(robot, path, controller, dt=dt, plants=plants[i:i + size], **kwargs)]
+    try:  # no Histories: the batch returns the tool error (and every other column) itself
+        results = batch(robot, path, controller, dt=dt, plants=plants, **kwargs)
         if len(results) != len(plants):
             return None
         return [_batch_columns(result) for result in results]

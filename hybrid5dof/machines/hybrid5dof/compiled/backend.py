@@ -22,6 +22,9 @@ __all__ = ["BACKEND", "CompiledBackend"]
 
 Array = NDArray[np.float64]
 
+# no tool error in the kernel for simulate(): the History computes it from q when asked
+_NO_TOOL, _NO_LENGTHS = np.zeros((0, 3)), np.zeros(2)
+
 
 class CompiledBackend:
     """numba loop of the hybrid machine's serial chain or closed loop, built-in controllers."""
@@ -68,7 +71,7 @@ class CompiledBackend:
         status, step, component = kernels.integrate(
             *_arguments(setup, q0, v0, x0, q_rows, qd_rows, qdd_rows), setup.plant_p, setup.plant_friction,
             setup.plant_loop, float(dt), int(n_steps), integrator == "rk4", int(hold_every), float(threshold), True,
-            *out, summary)
+            *out, summary, _NO_TOOL, _NO_LENGTHS)
         raise_status(int(status), int(step), int(component), dt, integrator, threshold)
         record.q[:], record.v[:], record.qdd[:], record.tau[:] = out
 

@@ -4,7 +4,10 @@ Each plant is a :class:`~hybrid5dof.Params` (e.g. from
 :func:`~hybrid5dof.machines.hybrid5dof.perturbed.mass_perturbed`); the controller keeps its own model.
 Every run starts on the reference at t = 0 like :func:`hybrid5dof.simulate` and integrates the same loop
 as ``simulate(..., backend="compiled")``. Results per plant: the joint tracking errors (max and RMS),
-peak efforts, peak screw forces and, with ``histories=True``, the full :class:`~hybrid5dof.History`.
+the tool position error (max and RMS, Euclidean, against the reference tool path, computed in the kernel
+from the closed-form tool point: no History needed), peak efforts, peak screw forces and, with
+``histories=True``, the full :class:`~hybrid5dof.History`. :meth:`BatchResult.summary` gives them
+under :meth:`History.summary`'s keys.
 """
 
 from __future__ import annotations
@@ -39,6 +42,10 @@ class BatchResult:
         rms_error: RMS of q − q_ref per joint [m or rad], (5,).
         peak_effort: max |τ| per joint [N or N·m], (5,).
         peak_screw_force: max |F1|, |F2| of the screw forces by virtual work [N], (2,).
+        max_tool_error: max ‖tool_ref − tool point‖ over the run [m] (the nominal robot's tool point,
+            like :attr:`History.tool_error`).
+        rms_tool_error: RMS of that Euclidean tool error [m].
+        joint_names: the robot's joint names (5).
         diverged: ``None``, or the divergence message (the figures then cover the run up to it).
         history: the full run (``histories=True`` only).
     """
@@ -48,8 +55,26 @@ class BatchResult:
     rms_error: Array
     peak_effort: Array
     peak_screw_force: Array
+    max_tool_error: float = math.nan
+    rms_tool_error: float = math.nan
+    joint_names: tuple[str, ...] = ()
     diverged: str | None = None
     history: Any = None
+
+    def summary(self) -> dict[str, Any]:
+        """The figures under the keys of :meth:`hybrid5dof.History.summary` (SI; lists per joint).
+
+        Keys: ``joints``, ``max_error``, ``rms_error``, ``max_error_overall``, ``rms_error_overall``,
+        ``max_tool_error_m``, ``rms_tool_error_m``, ``peak_tau``, ``peak_screw_force_N`` and ``diverged``.
+        """
+        return {
+            "joints": list(self.joint_names), "max_error": self.max_error.tolist(), "rms_error": self.rms_error.tolist(),
+            "max_error_overall": float(self.max_error.max()),
+            "rms_error_overall": float(np.sqrt(np.mean(self.rms_error**2))),
+            "max_tool_error_m": float(self.max_tool_error), "rms_tool_error_m": float(self.rms_tool_error),
+            "peak_tau": self.peak_effort.tolist(), "peak_screw_force_N": self.peak_screw_force.tolist(),
+            "diverged": self.diverged,
+        }
 
 
 def _plant_rows(controller: Any, plants: list[Params], closed_loop: bool) -> tuple[Array, Array]:
@@ -65,6 +90,15 @@ def _plant_rows(controller: Any, plants: list[Params], closed_loop: bool) -> tup
         rows.append(parameter_vector(params))
         frictions.append(friction_row(JointFriction.from_params(params)))
     return np.ascontiguousarray(rows), np.ascontiguousarray(frictions)
+
+
+def _tool_reference(robot: Any, trajectory: Any, t: Array, q_ref: Array) -> Array:
+    """The reference tool point at ``t`` (N, 3) [m], as :func:`hybrid5dof.run_history.build_history` takes it."""
+    from ....tool_poses import tool_poses
+
+    if hasattr(trajectory, "task"):
+        return np.ascontiguousarray(np.asarray(trajectory.task(t).p, dtype=float))
+    return np.ascontiguousarray(tool_poses(robot, q_ref)[:, :3, 3])
 
 
 def _check_run(trajectory: Any, controller: Any, dt: Any, duration: Any, integrator: str,
@@ -138,6 +172,7 @@ def simulate_batch(robot: Any, trajectory: Any, controller: Any, dt: float = 1e-
     t = times[::stride].copy()
     q_ref, qd_ref, qdd_ref = (rows[::stride].copy() for rows in (q_rows, qd_rows, qdd_rows))
     ignored = check_window(robot, trajectory, q_ref, t, allow=allow_limit_violations)
+    tool_ref = _tool_reference(robot, trajectory, t, q_ref)
     q0, v0 = q_ref[0].copy(), qd_ref[0].copy()
     controller.reset()
     x0 = np.asarray(controller.initial_state(q0, v0, JointSample(q_rows[0], qd_rows[0], qdd_rows[0])), dtype=float)
@@ -150,7 +185,8 @@ def simulate_batch(robot: Any, trajectory: Any, controller: Any, dt: float = 1e-
     out = [np.zeros(rows) for _ in range(4)]
     start = time.perf_counter()
     kernels.integrate_batch(*_arguments(setup, q0, v0, x0.reshape(-1), q_rows, qd_rows, qdd_rows), pps, fps,
-                            bool(closed_loop), dt, n_steps, rk4, hold, threshold, summaries, status, histories, *out)
+                            bool(closed_loop), dt, n_steps, rk4, hold, threshold, summaries, status, histories, *out,
+                            tool_ref, np.array([robot.params.L0, robot.params.L1], dtype=float))
     wall = time.perf_counter() - start
     results = []
     for r, params in enumerate(plants):
@@ -174,5 +210,6 @@ def simulate_batch(robot: Any, trajectory: Any, controller: Any, dt: float = 1e-
                 "limit_violations_allowed": bool(allow_limit_violations), "limit_violations": ignored,
                 "disturbance": False, "backend": "compiled (simulate_batch)"})
         results.append(BatchResult(params, summary[0].copy(), np.sqrt(summary[1] / samples), summary[2].copy(),
-                                   summary[3, :2].copy(), message, history))
+                                   summary[3, :2].copy(), float(summary[3, 2]), math.sqrt(summary[3, 3] / samples),
+                                   tuple(robot.joint_names), message, history))
     return results

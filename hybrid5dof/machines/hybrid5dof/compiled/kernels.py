@@ -173,6 +173,18 @@ def _plant(q, v, tau, pp, fp, ploop, acc, M, h, rhs, y, L, shared):
     _solve(M, rhs, acc, L, y)
 
 
+@_jit
+def _tool_error(k, q, tool_ref, tool_l, summary):
+    """summary[3, 2] = max e, summary[3, 3] += e² of e = ‖tool_ref[k] − p(q)‖ [m], p = (−L1 sin φ2,
+    −φ1 − L1 cos φ2, −φ3 − L0) (SPEC §4; φ4, φ5 turn the tool about that point)."""
+    ex = tool_ref[k, 0] + tool_l[1] * math.sin(q[1])
+    ey = tool_ref[k, 1] - (-q[0] - tool_l[1] * math.cos(q[1]))
+    ez = tool_ref[k, 2] - (-q[2] - tool_l[0])
+    e = math.sqrt(ex * ex + ey * ey + ez * ez)
+    summary[3, 2] = max(summary[3, 2], e)
+    summary[3, 3] += e * e
+
+
 PARAM_L3 = 58  # index of L3 in layout.PARAMETER_NAMES (checked by the tests)
 
 
@@ -212,7 +224,7 @@ def _ct_stage(i, q, v, cp, pc, fc, pp, fp, share, cloop, ploop, rq, rqd, rqdd, M
 
 @_jit
 def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, threshold,
-                  record, out_q, out_v, out_qdd, out_tau, summary):
+                  record, out_q, out_v, out_qdd, out_tau, summary, tool_ref, tool_l):
     """:func:`integrate` for continuous computed torque (no controller state): the benchmark's hot path,
     one call per stage (≈1.7× faster than the general loop here, the same bits)."""
     share = cloop == ploop
@@ -240,6 +252,7 @@ def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n
     for j in range(4):
         for c in range(5):
             summary[j, c] = 0.0
+    tool_rows = tool_ref.shape[0] > 0
     for k in range(n_steps + 1):
         i = stride * k
         if fused == 1:
@@ -264,6 +277,8 @@ def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n
         kk = math.cos(q[1]) ** 2 / l3
         summary[3, 0] = max(summary[3, 0], abs(0.5 * tau[0] - kk * tau[1]))
         summary[3, 1] = max(summary[3, 1], abs(0.5 * tau[0] + kk * tau[1]))
+        if tool_rows:
+            _tool_error(k, q, tool_ref, tool_l, summary)
         if not finite:
             return 2, k, 0
         if k == n_steps:
@@ -306,18 +321,20 @@ def _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n
 
 @_jit
 def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, hold,
-              threshold, record, out_q, out_v, out_qdd, out_tau, summary):
+              threshold, record, out_q, out_v, out_qdd, out_tau, summary, tool_ref, tool_l):
     """Integrate one run; returns (status, step, component).
 
     status 0: done; 1: the state left the threshold or became non-finite after ``step`` steps
     (``component`` 0..9 = q1..q5, v1..v5); 2: a non-finite effort or acceleration at row ``step``.
     With ``record`` the rows go into ``out_*`` (n_steps + 1, 5); ``summary`` (4, 5) always receives
-    max |q − q_ref| per joint, Σ (q − q_ref)² per joint, max |τ|, and [max |F1|, max |F2|, 0, 0, 0]
-    of the screw forces (``pp``'s L3).
+    max |q − q_ref| per joint, Σ (q − q_ref)² per joint, max |τ|, and [max |F1|, max |F2|, max e, Σ e², 0]:
+    the screw forces by virtual work (``pp``'s L3) and the Euclidean tool position error
+    ``e = ‖tool_ref[k] − p(q)‖`` [m] against ``tool_ref`` (n_steps + 1, 3), ``p`` the tool point of SPEC §4
+    with ``tool_l = [L0, L1]`` (zeros when ``tool_ref`` has no rows).
     """
     if kind == COMPUTED_TORQUE and hold == 0:
         return _integrate_ct(cp, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, ploop, dt, n_steps, rk4, threshold,
-                             record, out_q, out_v, out_qdd, out_tau, summary)
+                             record, out_q, out_v, out_qdd, out_tau, summary, tool_ref, tool_l)
     stride = 2 if rk4 else 1
     sampled = hold > 0
     period = hold * dt
@@ -352,6 +369,7 @@ def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, pl
     for j in range(4):
         for c in range(5):
             summary[j, c] = 0.0
+    tool_rows = tool_ref.shape[0] > 0
     for k in range(n_steps + 1):
         i = stride * k
         control = (not sampled) or (k % hold == 0)
@@ -388,6 +406,8 @@ def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, pl
         kk = math.cos(q[1]) ** 2 / l3
         summary[3, 0] = max(summary[3, 0], abs(0.5 * tau[0] - kk * tau[1]))
         summary[3, 1] = max(summary[3, 1], abs(0.5 * tau[0] + kk * tau[1]))
+        if tool_rows:
+            _tool_error(k, q, tool_ref, tool_l, summary)
         if not finite:
             return 2, k, 0
         if k == n_steps:
@@ -436,16 +456,17 @@ def integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pp, fp, pl
 
 @njit(cache=True, parallel=True)
 def integrate_batch(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pps, fps, ploop, dt, n_steps, rk4,
-                    hold, threshold, summaries, status, full, out_q, out_v, out_qdd, out_tau):
+                    hold, threshold, summaries, status, full, out_q, out_v, out_qdd, out_tau, tool_ref, tool_l):
     """:func:`integrate` for each plant row of ``pps`` (N, P) / ``fps`` (N, 11), in parallel.
 
     ``summaries`` (N, 4, 5) and ``status`` (N, 3) receive each run's results; with ``full`` the rows go
-    into ``out_*`` (N, n_steps + 1, 5).
+    into ``out_*`` (N, n_steps + 1, 5); ``tool_ref``, ``tool_l``: the tool error's reference, as in :func:`integrate`.
     """
     n = pps.shape[0]
     for r in prange(n):
         st = integrate(kind, cp, nx, x0, q0, v0, rq, rqd, rqdd, pc, fc, cloop, pps[r], fps[r], ploop, dt, n_steps,
-                       rk4, hold, threshold, full, out_q[r], out_v[r], out_qdd[r], out_tau[r], summaries[r])
+                       rk4, hold, threshold, full, out_q[r], out_v[r], out_qdd[r], out_tau[r], summaries[r], tool_ref,
+                       tool_l)
         status[r, 0] = st[0]
         status[r, 1] = st[1]
         status[r, 2] = st[2]

@@ -129,6 +129,8 @@ def plan(robot: Any, plant: Any, controller: Any, *, closed_loop: bool, disturba
         plant_p = parameter_vector(plant.params)  # the closed loop's rotors come from params (SPEC §3)
     if model is None:
         controller_p, controller_friction, controller_loop = plant_p, plant_friction, False
+    elif model is plant and not closed_loop:  # checked above already
+        controller_p, controller_friction, controller_loop = plant_p, plant_friction, plant_is_loop
     else:
         controller_p, controller_friction, controller_loop = model_vector(model, "controller's model")
     n_states = int(getattr(controller, "n_states", 0))

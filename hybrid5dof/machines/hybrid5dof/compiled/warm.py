@@ -25,10 +25,11 @@ def warm_up(kernels: ModuleType, *, batch: bool = False) -> None:
     out = np.empty((3, 5))
     summary = np.empty((4, 5))
     kernels.integrate(0, cp, 0, x0, q0, v0, rows, rows, rows, p, friction, False, p, friction, False, 1e-3, 2, True,
-                      0, 1e4, True, out, out, out, out, summary)
+                      0, 1e4, True, out, out, out, out, summary, np.zeros((0, 3)), np.zeros(2))
     if not batch:
         return
     status = np.zeros((1, 3), dtype=np.int64)
     full = np.empty((1, 3, 5))
     kernels.integrate_batch(0, cp, 0, x0, q0, v0, rows, rows, rows, p, friction, False, p[None, :], friction[None, :],
-                            False, 1e-3, 2, True, 0, 1e4, summary[None], status, True, full, full, full, full)
+                            False, 1e-3, 2, True, 0, 1e4, summary[None], status, True, full, full, full, full,
+                            np.zeros((3, 3)), np.zeros(2))

@@ -31,6 +31,8 @@ def _shift_into_range(values: Array, lower: float, upper: float) -> Array:
     continuous input stays continuous; NaN entries stay NaN.
     """
     with np.errstate(invalid="ignore"):
+        if np.all((values >= lower) & (values <= upper)):  # the usual case: nothing to shift (NaN goes on)
+            return values
         up = values + _TWO_PI * np.ceil((lower - values) / _TWO_PI)  # smallest turn ≥ lower
         down = values + _TWO_PI * np.floor((upper - values) / _TWO_PI)  # largest turn ≤ upper
         shifted = np.where((values < lower) & (up <= upper), up, values)
