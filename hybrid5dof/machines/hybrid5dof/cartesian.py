@@ -14,6 +14,9 @@ from .task_ik import joint_from_task
 
 __all__ = ["CartesianTrajectory"]
 
+#: Largest query (rows) whose result a trajectory remembers (≈ 5 MB of joint rows).
+_MEMO_ROWS = 50_000
+
 
 class CartesianTrajectory(Trajectory):
     """A tool-point path of the hybrid robot with the tool orientation held fixed.
@@ -44,13 +47,42 @@ class CartesianTrajectory(Trajectory):
             A :class:`TaskSample` of shape (3,) or (N, 3) per field (m, m/s, m/s²).
         """
         times, batched = as_times(t)
-        return _unbatch(self._task(times), batched)
+        return _unbatch(self._remembered("task", times, self._task), batched)
 
     def _task(self, times: Array) -> TaskSample:
         raise NotImplementedError
 
     def _joint(self, times: Array) -> JointSample:
+        return self._remembered("joint", times, self._joint_rows)
+
+    def _joint_rows(self, times: Array) -> JointSample:
         return joint_from_task(self._task(times), times, self.psi, self.phi5, self.params)
+
+    def _remembered(self, kind: str, times: Array, compute: Any) -> Any:
+        """``compute(times)``, or copies of the last result of ``kind`` for equal times and attributes.
+
+        A simulation asks for the same rows at every call (the reference at every stage time: ~10⁴ IK
+        rows); repeated runs (gain tuning, studies, benchmarks) reuse them. One entry per kind, only
+        for queries up to :data:`_MEMO_ROWS` rows; any change of the trajectory's attributes is a miss.
+        """
+        memo = self.__dict__.setdefault("_memo", {})
+        state = {k: v for k, v in self.__dict__.items() if k != "_memo"}
+        entry = memo.get(kind)
+        if entry is not None and entry[0].shape == times.shape and np.array_equal(entry[0], times):
+            try:
+                same = bool(entry[1] == state)
+            except (TypeError, ValueError):  # an array attribute: no cheap comparison, compute again
+                same = False
+            if same:
+                return type(entry[2])(*(field.copy() for field in entry[2]))
+        result = compute(times)
+        if times.size <= _MEMO_ROWS:
+            memo[kind] = (times.copy(), state, type(result)(*(field.copy() for field in result)))
+        return result
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled without the remembered rows."""
+        return {k: v for k, v in self.__dict__.items() if k != "_memo"}
 
     def check_reachable(self, samples: int = 2001) -> None:
         """Raise :class:`UnreachablePose` if the path leaves the workspace on a dense grid.
