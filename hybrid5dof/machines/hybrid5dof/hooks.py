@@ -135,7 +135,10 @@ class HybridHooks(MachineHooks):
     def history_channels(self, q: Array, v: Array, tau: Array) -> dict[str, Channel]:
         """``"X"``: nut positions X1, X2 [m]; ``"F"``: screw forces F1, F2 [N] of τ1, τ2 by virtual work."""
         x1, x2 = parallel.to_actuators(q[:, 0], q[:, 1], self.params, check=False)
-        forces = np.asarray(parallel.actuator_forces(q[:, 1], tau[:, :2], self.params))
+        # parallel.actuator_forces' F = (∂φ/∂X)ᵀ τ written out (its 2×2 einsum was ~0.5 ms of a 12 s run)
+        gain = np.cos(q[:, 1]) ** 2 / self.params.L3
+        half = 0.5 * tau[:, 0]
+        forces = np.column_stack([half - gain * tau[:, 1], half + gain * tau[:, 1]])
         return {
             "X": Channel(np.column_stack([x1, x2]), ("X1", "X2"), "m", "position", "nut positions"),
             "F": Channel(forces, ("F1", "F2"), "N", "effort", "screw forces", summary_key="peak_screw_force_N"),
