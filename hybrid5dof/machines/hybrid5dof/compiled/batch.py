@@ -68,7 +68,8 @@ class BatchResult:
         ``max_tool_error_m``, ``rms_tool_error_m``, ``peak_tau``, ``peak_screw_force_N`` and ``diverged``.
         """
         return {
-            "joints": list(self.joint_names), "max_error": self.max_error.tolist(), "rms_error": self.rms_error.tolist(),
+            "joints": list(self.joint_names), "max_error": self.max_error.tolist(),
+            "rms_error": self.rms_error.tolist(),
             "max_error_overall": float(self.max_error.max()),
             "rms_error_overall": float(np.sqrt(np.mean(self.rms_error**2))),
             "max_tool_error_m": float(self.max_tool_error), "rms_tool_error_m": float(self.rms_tool_error),
