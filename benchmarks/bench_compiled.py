@@ -5,7 +5,10 @@ loop alone (``History.metadata["wall_time_s"]``), best of N, both backends inter
 plant; ``simulate_batch`` robot-steps/s; the kernels' cold compile and cached start (fresh processes).
 Targets (issue 12): RK4 ≥ 1000× (plant = model), ≥ 700× (perturbed plant), semi-implicit Euler ≥ 3000×,
 each ≥ 20× the Pinocchio path; closed-loop plant ≥ 300×; batch ≥ 500 000 robot-steps/s on 2 cores;
-cold compile ≤ 15 s, cached start ≤ 0.5 s. Run: ``python benchmarks/bench_compiled.py``.
+cold compile ≤ 15 s, cached start ≤ 0.5 s. Run: ``python benchmarks/bench_compiled.py [--no-compile]``
+(``--no-compile`` skips the two fresh-process compile measurements, ≈ 25 s). A trajectory remembers
+its last reference rows, so repeated calls with one trajectory object skip the IK; the row
+"new saddle() per call" shows a first call.
 """
 
 from __future__ import annotations
@@ -55,12 +58,13 @@ def _best(run, repeat: int) -> tuple[float, float, object]:  # type: ignore[no-u
 
 def main() -> None:
     print(f"machine: {machine()}")
-    with tempfile.TemporaryDirectory() as cache:
-        cold = _fresh_process(cache)
-        cached = _fresh_process(cache)
-        cold_batch = _fresh_process(cache, batch=True)
-    print(f"kernels: cold compile {cold:.1f} s (+ batch kernel {cold_batch:.1f} s), cached start {cached:.2f} s "
-          "(after `import hybrid5dof`, numba import included)")
+    if "--no-compile" not in sys.argv[1:]:
+        with tempfile.TemporaryDirectory() as cache:
+            cold = _fresh_process(cache)
+            cached = _fresh_process(cache)
+            cold_batch = _fresh_process(cache, batch=True)
+        print(f"kernels: cold compile {cold:.1f} s (+ batch kernel {cold_batch:.1f} s), cached start {cached:.2f} s "
+              "(after `import hybrid5dof`, numba import included)")
     robot = hybrid5dof.load()
     heavy = hybrid5dof.load(mass_perturbed(robot.params, 0.2))
     trajectory = saddle()
@@ -90,6 +94,15 @@ def main() -> None:
         rtf = DURATION / results["compiled"][0]
         print(f"{'':38s} compiled ÷ pinocchio (whole call) {speedup:.1f}× (target ≥ 20×); "
               f"target ≥ {targets[name]}×: {'met' if rtf >= targets[name] else 'NOT met'}")
+    # a new trajectory object per call: nothing remembered from an earlier call (the reference IK runs)
+    whole = inner = float("inf")
+    for _ in range(7):
+        fresh = saddle()
+        start = time.perf_counter()
+        history = hybrid5dof.simulate(robot, fresh, controller, DT, backend="compiled")
+        whole, inner = min(whole, time.perf_counter() - start), min(inner, history.metadata["wall_time_s"])
+    print(f"{'RK4, plant = model, new saddle() per call':38s} {'compiled':10s} {whole * 1e3:9.1f}ms "
+          f"{DURATION / whole:6.0f}× {inner * 1e3:9.1f}ms {DURATION / inner:6.0f}×")
     rng = np.random.default_rng(0)
     plants = [mass_perturbed(robot.params, float(e)) for e in rng.uniform(-0.2, 0.2, 200)]
     hybrid5dof.simulate_batch(robot, trajectory, controller, DT, plants=plants[:2], duration=0.01)
