@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 import hybrid5dof
@@ -201,6 +201,9 @@ _OFFSET = st.floats(-0.1, 0.1)
 @settings(max_examples=25)
 @given(st.lists(st.tuples(_OFFSET, _OFFSET, _OFFSET, _TILT, _AZIMUTH), min_size=2, max_size=4),
        st.sampled_from([1, -1]))
+# found by hypothesis: an axis 5e-13 rad off the pole (printed as 1e-12 by the program) must count as
+# on the pole, else leaving it towards another azimuth swings φ4 by 1 rad in 2 ms
+@example([(0.0, 0.0, 0.0, 5.402307083948244e-13, 0.0), (0.0, 0.0, 0.0, 1.0, 1.0)], 1)
 def test_random_programs_are_reproduced_by_the_fk(robot, points, branch):
     """Any reachable 5-axis program: FK of the reference hits every point and axis, with no jump."""
     lines = ["MULTAX/ON", "FEDRAT/6000,MMPM"]

@@ -16,15 +16,19 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InfeasibleTrajectory, InvalidInput
+from .._io import output_file
+from ..errors import InfeasibleTrajectory, InvalidInput, SimulationDiverged
+from ..machines.hybrid5dof.scenarios import TRAJECTORIES, build_trajectory
+from ..outputs import export_html, prepare_output_dir, write_outputs
 
 __all__ = [
-    "CONTROLLERS",
     "DEFAULT_DT",
+    "GAIN_FLAGS",
     "JOINT_PID_DT",
     "TRAJECTORIES",
     "build_controller",
     "build_trajectory",
+    "controller_help",
     "export_html",
     "integration_step",
     "prepare_output_dir",
@@ -33,85 +37,29 @@ __all__ = [
     "write_outputs",
 ]
 
-TRAJECTORIES = ("saddle", "lissajous")
-CONTROLLERS = ("computed-torque", "pd-gravity", "sliding-mode", "joint-pid")
-
-
-def build_trajectory(name: str, params: Any = None) -> Any:
-    """The named reference trajectory (see :data:`TRAJECTORIES`)."""
-    from .. import trajectory
-
-    if name == "saddle":
-        return trajectory.saddle(params)
-    if name == "lissajous":
-        return trajectory.lissajous(params)
-    raise InvalidInput(f"unknown trajectory {name!r}; choices: {list(TRAJECTORIES)}")
+#: How the CLI's gain flags are named in messages (the registry's options kp, kd).
+GAIN_FLAGS = {"kp": "--kp", "kd": "--kd"}
 
 
 def build_controller(name: str, robot: Any, traj: Any, kp: float | None = None, kd: float | None = None) -> Any:
-    """The named controller on the nominal ``robot`` (see :data:`CONTROLLERS`).
+    """The controller registered as ``name`` (:mod:`hybrid5dof.control.registry`) on ``robot``.
 
-    ``kp`` [1/s²] and ``kd`` [1/s] set the bandwidth: computed torque uses them directly
-    (default 25, 10: the report's double pole at −5 rad/s); sliding mode takes Λ = Kd = kd/2
-    when ``kd`` is given (its own defaults otherwise); PD + gravity scales them by each joint's
-    inertia at the start, ``Kp_i = kp·M_ii(q0)`` (default 400, 40: ωn = 20 rad/s); the joint
-    PID ignores them (the report's motor loop).
+    ``kp``, ``kd`` are the ``--kp``/``--kd`` values (``None``: not given); each registry entry
+    says how it turns them into gains (``--help``), and refuses a flag it does not use or a
+    value that is not a finite number > 0, naming the flag and the value typed. ``traj`` gives
+    the start configuration (for gains scaled by the inertia there).
     """
-    from .. import control
+    from ..control.registry import build_controller as build
 
-    if name == "computed-torque":
-        return control.ComputedTorque(robot, kp=25.0 if kp is None else kp, kd=10.0 if kd is None else kd)
-    if name == "pd-gravity":
-        inertia = np.diag(robot.mass_matrix(traj.joint(0.0).q))
-        return control.PDGravity(robot, kp=(400.0 if kp is None else kp) * inertia,
-                                 kd=(40.0 if kd is None else kd) * inertia)
-    if name == "sliding-mode":
-        if kd is None:
-            return control.SlidingMode(robot)
-        return control.SlidingMode(robot, lam=0.5 * kd, kd=0.5 * kd)
-    if name == "joint-pid":
-        return control.IndependentJointPID(robot)
-    raise InvalidInput(f"unknown controller {name!r}; choices: {list(CONTROLLERS)}")
+    return build(name, robot, np.asarray(traj.joint(0.0).q, dtype=float), labels=GAIN_FLAGS, kp=kp, kd=kd)
 
 
-def write_outputs(history: Any, out: Path, *, html: str | None = None, limits: Any = None) -> dict[str, Any]:
-    """Write ``history.csv``, ``history.npz``, the PNGs, ``summary.json`` and ``summary.txt``.
+def controller_help() -> str:
+    """``--controller``'s help: every registered controller with its gain policy."""
+    from ..control.registry import controller_entry, controller_names
 
-    Args:
-        history: the run.
-        out: output directory (created if needed).
-        html: also write a standalone animation to this file.
-        limits: ``(q_lower, q_upper)`` (SI) to draw on ``joints.png``; the reference robot's
-            when ``None`` and the run has its five joints.
-
-    Returns:
-        The summary dict with an added ``files`` entry (paths as strings).
-    """
-    from .. import plots
-    from ..machines.hybrid5dof.params import JOINT_NAMES, REFERENCE
-
-    if limits is None and tuple(history.joint_names) == JOINT_NAMES:
-        limits = (REFERENCE.q_lower, REFERENCE.q_upper)
-    out.mkdir(parents=True, exist_ok=True)
-    files = [history.to_csv(out / "history.csv"), history.to_npz(out / "history.npz")]
-    files += plots.save_all(history, out, limits=limits)
-    if html is not None:
-        files.append(export_html(history, Path(html)))
-    summary = history.summary()
-    summary["files"] = [str(f) for f in files] + [str(out / "summary.json"), str(out / "summary.txt")]
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str))
-    (out / "summary.txt").write_text(history.summary_text() + "\n")
-    return summary
-
-
-def export_html(history: Any, path: Path) -> Path:
-    """Standalone meshcat animation of the run (needs :mod:`hybrid5dof.viz`)."""
-    try:
-        from ..viz import export_html as viz_export
-    except ImportError as exc:
-        raise InvalidInput(f"--html needs hybrid5dof.viz (its export_html could not be imported: {exc})") from exc
-    path.parent.mkdir(parents=True, exist_ok=True)  # an OSError here is reported as "cannot write the outputs"
-    return viz_export(history, path)
+    lines = [f"{name}: {controller_entry(name).gain_policy}" for name in controller_names()]
+    return ("controller, with how it reads --kp/--kd: " + "; ".join(lines)).replace("%", "%%")  # argparse format
 
 
 #: Default integration step [s]; the joint PID's derivative filter (pole ≈ −11197 rad/s) needs less.
@@ -151,30 +99,46 @@ def run(args: argparse.Namespace, *, progress: bool) -> Any:
     joint PID, the motor rotors it drives (``IndependentJointPID.plant_params``: reflected
     inertia and damping belong to the plant, without them the motor loop is unstable).
     """
+    from ..machines.hybrid5dof import mass_perturbed
     from ..machines.hybrid5dof.serial import load
-    from ..simulation import mass_perturbed, simulate
+    from ..simulation import simulate
 
     robot = load()
     assert robot.params is not None
     traj = build_trajectory(args.trajectory)
-    controller_model: Any = robot
-    if args.controller_model == "closed-loop":
+    if getattr(args, "retime", False):  # the fastest timing of the path within the joint and drive limits
+        from ..machines.hybrid5dof.retime import retime_machine
+
+        traj = retime_machine(traj, robot.params)[0]
+    drives = bool(getattr(args, "drives", False)) or args.controller == "actuator-pid"
+    if drives:
+        from ..machines.hybrid5dof import drive_control
+
+        drive_control.check_closed_loop(args.closed_loop)
+    # with the drives, the machine (and a model-based controller's model) carries their reflected inertia
+    controller_model: Any = drive_control.drive_plant(robot.params) if drives else robot
+    if args.controller_model == "closed-loop" or drives:  # the serial chain has no screws for the drives' rotors
         from ..machines.hybrid5dof.closed_loop import load_closed_loop
 
         # the exact machine model (nuts, blocks, sliders) in the serial coordinates
-        controller_model = load_closed_loop(robot.params).serial_model()
+        controller_model = load_closed_loop(controller_model.params).serial_model()
     controller = build_controller(args.controller, controller_model, traj, args.kp, args.kd)
+    if drives and args.controller != "actuator-pid":  # its efforts become current commands of the drives
+        controller = drive_control.through_drives(controller, robot.params)
     dt = integration_step(args.dt, controller, integrator=args.integrator, control_period=args.control_period)
     plant_params = mass_perturbed(robot.params, args.mass_error) if args.mass_error else robot.params
     with_rotors = hasattr(controller, "plant_params")
     if with_rotors:
         plant_params = controller.plant_params(plant_params)
+    if drives:
+        plant_params = drive_control.drive_plant_params(plant_params)
     plant = None if plant_params is robot.params else load(plant_params)
     try:
         history = simulate(
             robot, traj, controller, dt, duration=args.duration, integrator=args.integrator, plant=plant,
             closed_loop=args.closed_loop, control_period=args.control_period,
             allow_limit_violations=args.allow_limit_violations, progress=progress,
+            initial_offset=getattr(args, "initial_offset", None), backend=getattr(args, "backend", "pinocchio"),
         )
     except InfeasibleTrajectory as exc:
         if "--allow-limit-violations" in str(exc):
@@ -185,35 +149,38 @@ def run(args: argparse.Namespace, *, progress: bool) -> Any:
         parts.append("whole machine with both loops closed (nuts and blocks included)")
     if with_rotors:
         parts.append("motor rotors reflected to the joints (inertia G²J, damping G²b)")
+    if drives:
+        drive_control.record_drives(history, controller)
+        parts.append("the five drives (rotor and screw inertia reflected to X1, X2, φ3, φ4, φ5; amplifier limits)")
     if parts:
         history.metadata["plant"] = "; ".join(parts)
+    if args.mass_error:
+        history.metadata["mass_error"] = float(args.mass_error)  # named in the figure titles
     history.metadata["controller_model"] = (
-        "closed-loop machine (exact)" if args.controller_model == "closed-loop" else "equivalent serial chain"
+        "closed-loop machine (exact)" if args.controller_model == "closed-loop" or drives else "equivalent serial chain"
     )
     return history
 
 
-def prepare_output_dir(path: str | Path, flag: str = "--out") -> Path:
-    """Create the output directory ``path`` before any long computation; returns it.
-
-    Raises:
-        InvalidInput: it cannot be created (a file is in the way, no permission...).
-    """
-    out = Path(path)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InvalidInput(f"cannot create the output directory {flag} {str(path)!r}: {exc}") from exc
-    return out
-
-
 def _run(args: argparse.Namespace) -> int:
     prepare_output_dir(args.out)
-    history = run(args, progress=not args.no_progress and not args.json)
+    if args.html is not None:
+        output_file(args.html, "the animation --html")  # before the run: its directory must exist
+    try:
+        history = run(args, progress=not args.no_progress and not args.json)
+    except SimulationDiverged as exc:  # the run up to the divergence is not lost: write it, then report
+        partial = exc.history
+        if partial is None or partial.n_steps < 1:
+            raise
+        write_outputs(partial, Path(args.out))
+        raise SimulationDiverged(f"{exc}. Its first {partial.n_steps + 1} samples (t = 0 to "
+                                 f"{partial.t[-1]:.6g} s) are written to {args.out}/") from exc
     try:
         summary = write_outputs(history, Path(args.out), html=args.html)
     except OSError as exc:  # a file where a directory should be, no permission, disk full...
         raise InvalidInput(f"cannot write the outputs (--out {args.out!r}, --html {args.html!r}): {exc}") from exc
+    if "actuators" in history.metadata:  # the drives' peaks, limits and saturated time, one entry per motor
+        summary["actuators"] = history.metadata["actuators"]
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
     else:
@@ -237,19 +204,48 @@ def add_simulation_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--controller-model", choices=["serial", "closed-loop"], default="serial",
                         help="the model inside a model-based controller: the equivalent serial chain (the "
                              "report's, default) or the exact closed-loop machine")
-    parser.add_argument("--kp", type=float, default=None, help="position gain [1/s²] (see docs per controller)")
-    parser.add_argument("--kd", type=float, default=None, help="velocity gain [1/s]")
+    parser.add_argument("--kp", type=float, default=None,
+                        help="position gain [1/s²]; how each controller uses it: see --controller")
+    parser.add_argument("--kd", type=float, default=None, help="velocity gain [1/s]; see --controller")
     parser.add_argument("--allow-limit-violations", action="store_true",
                         help="run a trajectory that leaves the joint limits (e.g. the Lissajous)")
     parser.add_argument("--html", default=None, metavar="FILE", help="also write a standalone 3D animation")
+    parser.add_argument("--drives", action="store_true",
+                        help="drive the real motors (X1, X2, φ3..5) through their current loops and amplifier "
+                             "limits (needs --closed-loop; implied by --controller actuator-pid)")
+    parser.add_argument("--retime", action="store_true",
+                        help="first retime the trajectory to the fastest timing within the joint and drive limits")
+    parser.add_argument("--initial-offset", type=initial_offset, default=None, metavar="DQ1,..,DQ5",
+                        help="start off the path by this joint offset, SI (m for φ1, φ3; rad for φ2, φ4, φ5), "
+                             "added to the reference's q(0), e.g. 0.05,0.1,0.05,0.2,0.2 (a list starting with a "
+                             "minus sign needs '=': --initial-offset=-0.05,0,0,0,0)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--backend", choices=["pinocchio", "compiled", "auto"], default="pinocchio",
+                        help="simulation loop: Pinocchio (reference), the compiled numba kernel (refused for what it "
+                             "does not support), or auto (compiled when supported)")
+
+
+def initial_offset(text: str) -> list[float]:
+    """``--initial-offset``'s value: comma-separated finite numbers (SI, m or rad per joint)."""
+    import math
+
+    try:
+        values = [float(part) for part in text.split(",")]
+    except ValueError:
+        values = []
+    if not values or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected comma-separated finite numbers (m or rad), got {text!r}")
+    return values
 
 
 def register(subparsers: Any) -> None:
     """Add the ``simulate`` command."""
     parser = subparsers.add_parser("simulate", help="simulate a controller tracking a trajectory")
     parser.add_argument("--trajectory", choices=TRAJECTORIES, default="saddle")
-    parser.add_argument("--controller", choices=CONTROLLERS, default="computed-torque")
+    from ..control.registry import controller_names
+    from ..machines.hybrid5dof import drive_control  # noqa: F401 - registers "actuator-pid"
+
+    parser.add_argument("--controller", choices=controller_names(), default="computed-torque", help=controller_help())
     parser.add_argument("--out", default="out/simulate", help="output directory (default out/simulate)")
     parser.add_argument("--json", action="store_true", help="print the metrics as JSON on stdout")
     add_simulation_flags(parser)

@@ -12,7 +12,8 @@ from typing import Any, NamedTuple, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_finite_array, as_finite_float
+from .._checks import as_duration, as_finite_array, as_finite_float, as_times
+from .._memory import check_memory
 from ..errors import InvalidInput
 
 __all__ = [
@@ -48,36 +49,6 @@ class TaskSample(NamedTuple):
     p: Array
     v: Array
     a: Array
-
-
-def as_times(t: Any) -> tuple[Array, bool]:
-    """Return ``t`` as a finite 1-D float array [s] and whether it was an array.
-
-    Raises:
-        InvalidInput: ``t`` is not a scalar or a 1-D array, or holds NaN/inf.
-    """
-    try:
-        times = np.asarray(t, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"t must be a number or a 1-D array of times in s, got {t!r}") from exc
-    if times.ndim > 1:
-        raise InvalidInput(f"t must be a scalar or have shape (N,), got shape {times.shape}")
-    if not np.all(np.isfinite(times)):
-        bad = int(np.argmax(~np.isfinite(times.reshape(-1))))
-        raise InvalidInput(f"t must be finite; entry {bad} is {float(times.reshape(-1)[bad])!r}")
-    return times.reshape(-1), times.ndim == 1
-
-
-def as_duration(value: Any) -> float:
-    """``value`` as a finite duration ≥ 0 [s].
-
-    Raises:
-        InvalidInput: non-numeric, NaN/inf or negative.
-    """
-    duration = as_finite_float(value, "duration")
-    if duration < 0.0:
-        raise InvalidInput(f"duration must be ≥ 0 s, got {duration!r}")
-    return duration
 
 
 _Sample = TypeVar("_Sample", JointSample, TaskSample)
@@ -135,6 +106,9 @@ class Trajectory:
         if step <= 0.0:
             raise InvalidInput(f"dt must be > 0 s, got {step!r}")
         count = int(np.floor(self.duration / step + 1e-9))
+        # the callers sample q, q̇, q̈ and more at every time: refuse a grid that cannot fit first
+        check_memory(8.0 * (1 + 8 * self.nq) * (count + 2), f"sampling {self.name!r} ({self.duration:g} s) every "
+                     f"dt = {step:g} s ({count + 1:,} samples)", "use a larger dt")
         grid = np.arange(count + 1, dtype=float) * step
         if self.duration - grid[-1] > 1e-9 * max(step, self.duration):
             grid = np.append(grid, self.duration)

@@ -18,6 +18,8 @@ from numpy.typing import NDArray
 
 from ...errors import InvalidParameters
 from ...inertia import check_inertia, pseudo_inertia
+from .drive_params import REFERENCE_DRIVES, DriveParams
+from .params_bounds import MAX_LENGTH, check_plausible
 
 __all__ = ["JOINT_NAMES", "MAX_LENGTH", "REFERENCE", "Params", "check_inertia", "pseudo_inertia"]
 
@@ -26,8 +28,8 @@ JOINT_NAMES = ("phi1", "phi2", "phi3", "phi4", "phi5")
 
 _MM = 1e-3
 
-#: Longest link length accepted [m]: a machine tool, not a crane (catches mm given as m).
-MAX_LENGTH = 20.0
+# MAX_LENGTH: the longest link length accepted [m], a machine tool, not a crane (catches mm given
+# as m); it lives with the other plausibility bounds in params_bounds.
 _KG_MM2 = 1e-6
 
 # Link masses [kg], COM in DH frame i [mm], rotational inertia about the COM [kg·mm²]
@@ -93,6 +95,8 @@ class Params:
         velocity_limits: nominal joint speed ratings (m/s or rad/s), 5 (assumption: the report
             gives none; written to the URDF and reported, never a hard limit of SPEC).
         effort_limits: nominal joint effort ratings (N or N·m), 5 (assumption, as above).
+        drives: the five servo drives on X1, X2, φ3, φ4, φ5 and the joint acceleration ratings
+            (:class:`~hybrid5dof.machines.hybrid5dof.drive_params.DriveParams`, catalogue-like assumptions).
     """
 
     L0: float = 1.085
@@ -113,6 +117,7 @@ class Params:
     rotor_inertia: tuple[float, ...] = (0.0,) * 5
     velocity_limits: tuple[float, ...] = (5.0, 12.0, 5.0, 12.0, 12.0)
     effort_limits: tuple[float, ...] = (20000.0, 5000.0, 20000.0, 1000.0, 1000.0)
+    drives: DriveParams = REFERENCE_DRIVES
 
     def __post_init__(self) -> None:
         # lists and arrays become nested tuples of floats: hashable, comparable, immutable
@@ -179,9 +184,10 @@ class Params:
         Raises:
             InvalidParameters: an unknown field name (the message lists the valid ones) or a bad value.
         """
-        unknown = sorted(set(changes) - set(_FIELD_SHAPES))
+        unknown = sorted(set(changes) - set(_FIELD_SHAPES) - {"drives"})
         if unknown:
-            raise InvalidParameters(f"unknown parameter(s) {unknown}; valid names: {sorted(_FIELD_SHAPES)}")
+            valid = sorted([*_FIELD_SHAPES, "drives"])
+            raise InvalidParameters(f"unknown parameter(s) {unknown}; valid names: {valid}")
         return dataclasses.replace(self, **changes)
 
 
@@ -214,6 +220,9 @@ def _nested_tuple(values: Any) -> Any:
 
 
 def _validate(p: Params) -> None:
+    if not isinstance(p.drives, DriveParams):  # the five drives (drive_params.py), validated there
+        raise InvalidParameters(f"drives must be a DriveParams (drive_params.py), got {type(p.drives).__name__}")
+    check_plausible(p)  # unit slips first (COMs in mm, inertias in kg·mm², g = 9810…): they pass the physics
     for name in ("L0", "L1", "L3", "gravity"):
         value = getattr(p, name)
         if not math.isfinite(value):

@@ -30,8 +30,9 @@ __all__ = ["MAX_STEP", "POLE", "PiecePlan", "departure_limit", "entry_at_pole", 
 
 Array = NDArray[np.float64]
 
-#: Axis angle from the pole [rad] below which ψ counts as undetermined.
-POLE = 1e-12
+#: Axis angle from the pole [rad] below which ψ counts as undetermined (a programmed axis printed to
+#: 12 decimals can sit 1e-12 off a vertical one; 1e-10 stays well inside the 1e-9 rad FK check).
+POLE = 1e-10
 #: Largest change of ψ or φ5 [rad] between neighbouring grid samples.
 MAX_STEP = 0.2
 _TWO_PI = 2.0 * math.pi
