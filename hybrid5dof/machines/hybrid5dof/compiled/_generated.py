@@ -900,7 +900,7 @@ def ct_stage(i, q, v, cp, p, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs
     """One stage of computed torque on a model equal to the plant (serial chain), all in one function.
 
     a = (q̈d + Kd q̇d + Kp qd) − (Kp q + Kd q̇) at reference row i (cp = [Kp, Kd]); τ = M a + h + τ_f,model;
-    M q̈ = τ − h − τ_f,plant solved by Cholesky into acc. The closed form is written out here (not
+    M q̈ = τ − h − τ_f,plant solved by LDLᵀ into acc. The closed form is written out here (not
     called): a call per stage cost more than the arithmetic.
     """
     for j in range(5):
@@ -1084,32 +1084,33 @@ def ct_stage(i, q, v, cp, p, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs
         tau[j] = (s + h[j]) + model_effort
         rhs[j] = (tau[j] - h[j]) - plant_effort
     for j in range(5):
-        s = M[j, j]
+        s = M[j, j]  # LDLᵀ: unit L below the diagonal, L·D above it, 1/D on it (no square roots)
         for k in range(j):
-            s -= L[j, k] * L[j, k]
-        d = math.sqrt(s)
-        L[j, j] = d
+            s -= L[j, k] * L[k, j]
+        inv = 1.0 / s
+        L[j, j] = inv
         for r in range(j + 1, 5):
             s = M[r, j]
             for k in range(j):
-                s -= L[r, k] * L[j, k]
-            L[r, j] = s / d
+                s -= L[r, k] * L[k, j]
+            L[j, r] = s
+            L[r, j] = s * inv
     for r in range(5):
         s = rhs[r]
         for k in range(r):
             s -= L[r, k] * y[k]
-        y[r] = s / L[r, r]
+        y[r] = s
     for r in range(4, -1, -1):
-        s = y[r]
+        s = y[r] * L[r, r]
         for k in range(r + 1, 5):
             s -= L[k, r] * acc[k]
-        acc[r] = s / L[r, r]
+        acc[r] = s
 
 
 def ct_stage_perturbed(i, q, v, cp, pc, pp, fc, fp, rq, rqd, rqdd, M, h, a, tau, acc, L, y, rhs):
     """One stage of computed torque on the serial model ``pc`` driving another serial plant ``pp``.
 
-    τ = RNEA_model(q, q̇, a) + τ_f,model, then M_plant q̈ = τ − h_plant − τ_f,plant (Cholesky); both closed
+    τ = RNEA_model(q, q̇, a) + τ_f,model, then M_plant q̈ = τ − h_plant − τ_f,plant (LDLᵀ); both closed
     forms are written out here (a call per stage cost more than the arithmetic).
     """
     for j in range(5):
@@ -1386,23 +1387,24 @@ def ct_stage_perturbed(i, q, v, cp, pc, pp, fc, fp, rq, rqd, rqdd, M, h, a, tau,
             plant_effort += fp[5 + j] * math.tanh(v[j] / fp[10])
         rhs[j] = (tau[j] - h[j]) - plant_effort
     for j in range(5):
-        s = M[j, j]
+        s = M[j, j]  # LDLᵀ: unit L below the diagonal, L·D above it, 1/D on it (no square roots)
         for k in range(j):
-            s -= L[j, k] * L[j, k]
-        d = math.sqrt(s)
-        L[j, j] = d
+            s -= L[j, k] * L[k, j]
+        inv = 1.0 / s
+        L[j, j] = inv
         for r in range(j + 1, 5):
             s = M[r, j]
             for k in range(j):
-                s -= L[r, k] * L[j, k]
-            L[r, j] = s / d
+                s -= L[r, k] * L[k, j]
+            L[j, r] = s
+            L[r, j] = s * inv
     for r in range(5):
         s = rhs[r]
         for k in range(r):
             s -= L[r, k] * y[k]
-        y[r] = s / L[r, r]
+        y[r] = s
     for r in range(4, -1, -1):
-        s = y[r]
+        s = y[r] * L[r, r]
         for k in range(r + 1, 5):
             s -= L[k, r] * acc[k]
-        acc[r] = s / L[r, r]
+        acc[r] = s

@@ -39,28 +39,33 @@ ct_stage_perturbed = _jit(gen.ct_stage_perturbed)
 
 @_jit
 def _solve(M, b, out, L, y):
-    """out = M⁻¹ b for a symmetric positive definite 5×5 M (Cholesky into L, M untouched; y scratch)."""
+    """out = M⁻¹ b for a symmetric positive definite 5×5 M (LDLᵀ into L, M untouched; y scratch).
+
+    L holds the unit lower factor below its diagonal, L·D above it and 1/D on it: five divisions, no
+    square roots (the generated stages solve the same way).
+    """
     for j in range(5):
         s = M[j, j]
         for k in range(j):
-            s -= L[j, k] * L[j, k]
-        d = math.sqrt(s)
-        L[j, j] = d
+            s -= L[j, k] * L[k, j]
+        inv = 1.0 / s
+        L[j, j] = inv
         for i in range(j + 1, 5):
             s = M[i, j]
             for k in range(j):
-                s -= L[i, k] * L[j, k]
-            L[i, j] = s / d
+                s -= L[i, k] * L[k, j]
+            L[j, i] = s
+            L[i, j] = s * inv
     for i in range(5):
         s = b[i]
         for k in range(i):
             s -= L[i, k] * y[k]
-        y[i] = s / L[i, i]
+        y[i] = s
     for i in range(4, -1, -1):
-        s = y[i]
+        s = y[i] * L[i, i]
         for k in range(i + 1, 5):
             s -= L[k, i] * out[k]
-        out[i] = s / L[i, i]
+        out[i] = s
 
 
 @_jit
