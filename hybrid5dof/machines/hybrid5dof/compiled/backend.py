@@ -66,14 +66,27 @@ class CompiledBackend:
 
         setup = self._plan(robot, plant, controller, closed_loop, disturbance)
         kernels = load_kernels()
-        out = [np.empty((n_steps + 1, 5)) for _ in range(4)]
+        # q̈ and τ straight into the record when it holds them contiguous (the Recorder does); q and v are
+        # views of its state rows, filled from the kernel's own arrays
+        direct = [a if _contiguous(a, n_steps) else np.empty((n_steps + 1, 5)) for a in (record.qdd, record.tau)]
+        out = [np.empty((n_steps + 1, 5)), np.empty((n_steps + 1, 5)), *direct]
         summary = np.empty((4, 5))
         status, step, component = kernels.integrate(
             *_arguments(setup, q0, v0, x0, q_rows, qd_rows, qdd_rows), setup.plant_p, setup.plant_friction,
             setup.plant_loop, float(dt), int(n_steps), integrator == "rk4", int(hold_every), float(threshold), True,
             *out, summary, _NO_TOOL, _NO_LENGTHS)
+        # the rows the kernel wrote: all, or up to the divergence (status 1: `step` valid rows; status 2:
+        # the row with the non-finite effort too); the record's prefilled rows beyond stay as they were
+        rows = n_steps + 1 if status == 0 else (int(step) if status == 1 else int(step) + 1)
+        for target, source in zip((record.q, record.v, record.qdd, record.tau), out, strict=True):
+            if target is not source:
+                target[:rows] = source[:rows]
         raise_status(int(status), int(step), int(component), dt, integrator, threshold)
-        record.q[:], record.v[:], record.qdd[:], record.tau[:] = out
+
+
+def _contiguous(array: Any, n_steps: int) -> bool:
+    return (isinstance(array, np.ndarray) and array.dtype == np.float64 and array.shape == (n_steps + 1, 5)
+            and array.flags.c_contiguous and array.flags.writeable)
 
 
 def _arguments(setup: Plan, q0: Array, v0: Array, x0: Array, q_rows: Array, qd_rows: Array, qdd_rows: Array
