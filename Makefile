@@ -48,7 +48,8 @@ bench: $(DEV_STAMP)
 	for f in benchmarks/bench_*.py; do echo "== $$f"; $(PY) $$f || exit 1; done
 
 urdf: $(CORE_STAMP)
-	$(PY) -m hybrid5dof.description
+	$(PY) -m hybrid5dof.machines.hybrid5dof.description
+	$(PY) -m hybrid5dof.machines.five_bar.description
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the project needs on a fresh machine:
-#   (no argument)  headless Chromium, for the browser test;
+#   (no argument)  headless Chromium (the browser test) and pdflatex (texlive-latex-base, the LaTeX test);
 #   venv           python3-venv, when the system Python cannot create a virtual environment.
 # Without root or apt-get it only says what is missing (the browser test then skips with the reason).
 set -u
@@ -23,12 +23,16 @@ if [ "${1:-}" = "venv" ]; then
   exit 1
 fi
 
-if command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1; then
+# (no argument): the browser test needs Chromium; the LaTeX test compiles the equations with pdflatex
+missing=()
+command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1 || missing+=(chromium)
+command -v pdflatex >/dev/null 2>&1 || missing+=(texlive-latex-base)
+if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi
 if can_apt; then
-  install chromium || echo "could not install chromium; the browser test will skip" >&2
+  install "${missing[@]}" || echo "could not install ${missing[*]}; the browser / LaTeX tests will skip" >&2
 else
-  echo "chromium is not installed and this is not a root Debian machine: the browser test will skip" >&2
+  echo "${missing[*]} not installed and this is not a root Debian machine: the browser / LaTeX tests will skip" >&2
 fi
 exit 0
