@@ -155,7 +155,8 @@ class HybridHooks(MachineHooks):
                                  "singularity", True)
         ok = np.abs(q[:, 1]) < parallel.SINGULAR_PHI2
         if np.any(ok):
-            X = np.column_stack(parallel.to_actuators(q[ok, 0], q[ok, 1], self.params, check=False))
+            # rows already finite and short of the singularity (ok): the closure's formula without re-checks
+            X = np.column_stack(parallel.nut_positions(q[ok, 0], q[ok, 1], self.params.L3))
             lo, hi = (float(x) for x in self.params.screw_stroke)
             for j in range(2):
                 found += bound_violations(X[:, j], times[ok], lo, hi, f"X{j + 1}", j + 1, "stroke", False)
