@@ -56,7 +56,8 @@ class CompiledBackend:
     def integrate(self, robot: Any, plant: Any, controller: Any, *, integrator: str, closed_loop: bool,
                   hold_every: int, dt: float, n_steps: int, threshold: float, q0: Array, v0: Array, x0: Array,
                   q_rows: Array, qd_rows: Array, qdd_rows: Array, record: Any, disturbance: Any = None) -> None:
-        """Run the loop and fill ``record.q``, ``.v``, ``.qdd``, ``.tau`` (n_steps + 1, 5).
+        """Run the loop and fill ``record.q``, ``.v``, ``.qdd``, ``.tau`` (n_steps + 1, 5): every row, NaN
+        past a divergence.
 
         Raises:
             SimulationDiverged: the state left ``threshold`` or became non-finite (time and component named).
@@ -81,6 +82,7 @@ class CompiledBackend:
         for target, source in zip((record.q, record.v, record.qdd, record.tau), out, strict=True):
             if target is not source:
                 target[:rows] = source[:rows]
+            target[rows:] = np.nan  # never reached: recognisable for the partial History
         raise_status(int(status), int(step), int(component), dt, integrator, threshold)
 
 
