@@ -37,10 +37,10 @@ def prefill(record: Any) -> None:
         getattr(record, name).fill(np.nan)
 
 
-def _first_bad_state(record: Any, threshold: float, rows: int | None = None) -> int | None:
-    """First row (of the first ``rows``, default all) whose q, v, q̈ or τ is non-finite or whose q, v
+def _first_bad_state(record: Any, threshold: float, limit: int | None = None) -> int | None:
+    """First row (of the first ``limit``, default all) whose q, v, q̈ or τ is non-finite or whose q, v
     exceeds ``threshold``, else ``None``."""
-    states, qdd, tau = record.states[:rows], record.qdd[:rows], record.tau[:rows]
+    states, qdd, tau = record.states[:limit], record.qdd[:limit], record.tau[:limit]
     with np.errstate(invalid="ignore"):
         bad = (~np.isfinite(states).all(axis=1) | (np.abs(states) > threshold).any(axis=1)
                | ~np.isfinite(qdd).all(axis=1) | ~np.isfinite(tau).all(axis=1))
@@ -61,7 +61,7 @@ def first_invalid_row(robot: Any, record: Any, threshold: float, *, checked: boo
     Returns:
         ``(row, reason)``: ``reason`` names the joint (from the hook) or says the state diverged.
     """
-    end = _first_bad_state(record, threshold, rows=1 if checked else None)
+    end = _first_bad_state(record, threshold, limit=1 if checked else None)
     stop = record.q.shape[0] if end is None else end
     hooks = hooks_of(robot)
     outside = hooks.first_outside_valid_region(record.q[:stop]) if stop > 0 else None
