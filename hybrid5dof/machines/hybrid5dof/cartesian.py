@@ -16,6 +16,8 @@ __all__ = ["CartesianTrajectory"]
 
 #: Largest query (rows) whose result a trajectory remembers (≈ 5 MB of joint rows).
 _MEMO_ROWS = 50_000
+#: Attribute types a remembered query may depend on (they cannot change in place).
+_IMMUTABLE = (bool, int, float, str, tuple, frozenset, type(None), Params)
 
 
 class CartesianTrajectory(Trajectory):
@@ -63,18 +65,17 @@ class CartesianTrajectory(Trajectory):
 
         A simulation asks for the same rows at every call (the reference at every stage time: ~10⁴ IK
         rows); repeated runs (gain tuning, studies, benchmarks) reuse them. One entry per kind, only
-        for queries up to :data:`_MEMO_ROWS` rows; any change of the trajectory's attributes is a miss.
+        for queries up to :data:`_MEMO_ROWS` rows and trajectories whose attributes are all immutable
+        (numbers, strings, tuples, Params: the saddle, the Lissajous); any change of them is a miss.
         """
-        memo = self.__dict__.setdefault("_memo", {})
         state = {k: v for k, v in self.__dict__.items() if k != "_memo"}
+        if not all(isinstance(v, _IMMUTABLE) for v in state.values()):
+            return compute(times)  # e.g. a line's end points (arrays): they could change in place
+        memo = self.__dict__.setdefault("_memo", {})
         entry = memo.get(kind)
-        if entry is not None and entry[0].shape == times.shape and np.array_equal(entry[0], times):
-            try:
-                same = bool(entry[1] == state)
-            except (TypeError, ValueError):  # an array attribute: no cheap comparison, compute again
-                same = False
-            if same:
-                return type(entry[2])(*(field.copy() for field in entry[2]))
+        if entry is not None and entry[0].shape == times.shape and np.array_equal(entry[0], times) \
+                and entry[1] == state:
+            return type(entry[2])(*(field.copy() for field in entry[2]))
         result = compute(times)
         if times.size <= _MEMO_ROWS:
             memo[kind] = (times.copy(), state, type(result)(*(field.copy() for field in result)))
