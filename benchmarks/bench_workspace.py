@@ -14,8 +14,8 @@ import pinocchio as pin
 import hybrid5dof
 from hybrid5dof.example_robots import load_example
 from hybrid5dof.machines.hybrid5dof.kinematics.forward import tool_point
-from hybrid5dof.robot import Robot
 from hybrid5dof.machines.hybrid5dof.workspace import REPORT_GRID, sample_workspace
+from hybrid5dof.robot import Robot
 from hybrid5dof.workspace import grid_axes, volume
 
 __all__ = ["main"]

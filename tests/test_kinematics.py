@@ -97,8 +97,7 @@ def test_bad_input_is_refused(q, match):
 
 def test_params_must_be_a_parameter_set(robot):
     """A Robot or a dict passed as params gets the toolkit's error, not an AttributeError."""
-    from hybrid5dof.machines.hybrid5dof import workspace
-    from hybrid5dof.machines.hybrid5dof import parallel
+    from hybrid5dof.machines.hybrid5dof import parallel, workspace
 
     q, T = np.zeros(5), kinematics.forward(np.zeros(5))
     calls = [

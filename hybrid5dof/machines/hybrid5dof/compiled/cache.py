@@ -54,7 +54,7 @@ def cache_dir() -> Path:
     return base
 
 
-_SOURCES = ("kernels.py", "kernels_ids.py", "_generated.py")
+_SOURCES = ("kernels.py", "kernels_ids.py", "stages.py", "_generated.py")
 
 
 def _drop_stale(directory: Path) -> None:
@@ -69,7 +69,7 @@ def _drop_stale(directory: Path) -> None:
     stamp = directory / "hybrid5dof-kernels.sha256"
     if stamp.exists() and stamp.read_text() == digest:
         return
-    for pattern in ("kernels.*.nb[ic]", "_generated.*.nb[ic]"):
+    for pattern in ("kernels.*.nb[ic]", "stages.*.nb[ic]", "_generated.*.nb[ic]"):
         for path in directory.rglob(pattern):
             path.unlink(missing_ok=True)
     stamp.write_text(digest)
