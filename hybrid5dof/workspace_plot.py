@@ -15,7 +15,30 @@ from ._io import output_file, writing
 from .errors import InvalidInput
 from .workspace import WorkspaceCloud
 
-__all__ = ["plot_workspace"]
+__all__ = ["plot_workspace", "prepared_points"]
+
+
+def prepared_points(points: Any, path: str | Path, max_points: int, seed: int) -> tuple[Any, int | None, Path]:
+    """The points to draw [m] (a random subset of at most ``max_points``), the joint-sample count of a
+    :class:`~hybrid5dof.workspace.WorkspaceCloud` (``None`` for bare points) and the checked PNG path.
+
+    Raises:
+        InvalidInput: bad or empty points, a suffix other than ``.png``, ``max_points < 1``.
+        OutputError: the PNG cannot be written there (checked before any drawing).
+    """
+    n_samples = points.n_samples if isinstance(points, WorkspaceCloud) else None
+    pts, _ = as_batch(points.points if isinstance(points, WorkspaceCloud) else points, 3, "points")
+    if pts.shape[0] == 0:
+        raise InvalidInput("points is empty: nothing to plot")
+    out = Path(path)
+    if out.suffix.lower() != ".png":
+        raise InvalidInput(f"path must end in .png, got {str(path)!r}")
+    output_file(out, "the workspace plot")  # before drawing: a missing directory is not created
+    if isinstance(max_points, bool) or not isinstance(max_points, int) or max_points < 1:
+        raise InvalidInput(f"max_points must be a positive integer, got {max_points!r}")
+    if pts.shape[0] > max_points:
+        pts = pts[np.random.default_rng(seed).choice(pts.shape[0], max_points, replace=False)]
+    return pts, n_samples, out
 
 
 def plot_workspace(
@@ -47,18 +70,7 @@ def plot_workspace(
     from matplotlib.figure import Figure
     from matplotlib.ticker import MaxNLocator
 
-    n_samples = points.n_samples if isinstance(points, WorkspaceCloud) else None
-    pts, _ = as_batch(points.points if isinstance(points, WorkspaceCloud) else points, 3, "points")
-    if pts.shape[0] == 0:
-        raise InvalidInput("points is empty: nothing to plot")
-    out = Path(path)
-    if out.suffix.lower() != ".png":
-        raise InvalidInput(f"path must end in .png, got {str(path)!r}")
-    output_file(out, "the workspace plot")  # before drawing: a missing directory is not created
-    if isinstance(max_points, bool) or not isinstance(max_points, int) or max_points < 1:
-        raise InvalidInput(f"max_points must be a positive integer, got {max_points!r}")
-    if pts.shape[0] > max_points:
-        pts = pts[np.random.default_rng(seed).choice(pts.shape[0], max_points, replace=False)]
+    pts, n_samples, out = prepared_points(points, path, max_points, seed)
 
     fig = Figure(figsize=(11, 5.5), layout="constrained")
     FigureCanvasAgg(fig)

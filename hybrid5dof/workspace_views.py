@@ -12,10 +12,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._checks import as_batch
-from ._io import output_file, writing
+from ._io import writing
 from .errors import InvalidInput
-from .workspace import WorkspaceCloud
+from .workspace_plot import prepared_points
 
 __all__ = ["PLANES", "plot_workspace_projection", "plot_workspace_views"]
 
@@ -26,18 +25,8 @@ _TITLES = {"xy": "top view (x–y)", "xz": "front view (x–z)", "yz": "side vie
 
 
 def _prepared(points: Any, path: str | Path, max_points: int, seed: int) -> tuple[NDArray[np.float64], int, Path]:
-    n_samples = points.n_samples if isinstance(points, WorkspaceCloud) else None
-    pts, _ = as_batch(points.points if isinstance(points, WorkspaceCloud) else points, 3, "points")
-    if pts.shape[0] == 0:
-        raise InvalidInput("points is empty: nothing to plot")
-    out = Path(path)
-    if out.suffix.lower() != ".png":
-        raise InvalidInput(f"path must end in .png, got {str(path)!r}")
-    output_file(out, "the workspace plot")
-    if isinstance(max_points, bool) or not isinstance(max_points, int) or max_points < 1:
-        raise InvalidInput(f"max_points must be a positive integer, got {max_points!r}")
-    if pts.shape[0] > max_points:
-        pts = pts[np.random.default_rng(seed).choice(pts.shape[0], max_points, replace=False)]
+    """:func:`~hybrid5dof.workspace_plot.prepared_points` in mm, with the number of samples it stands for."""
+    pts, n_samples, out = prepared_points(points, path, max_points, seed)
     return 1e3 * pts, int(n_samples if n_samples is not None else pts.shape[0]), out
 
 

@@ -11,8 +11,6 @@ Example::
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +18,7 @@ import numpy as np
 
 from .._io import output_dir, writing
 from ..errors import InvalidInput
+from ._report import print_report
 
 __all__ = ["plot_limits", "register", "run"]
 
@@ -92,15 +91,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
 
 def _run(args: argparse.Namespace) -> int:
     report = run(args)
-    if args.json:
-        print(json.dumps(report, indent=2))
-    else:
-        print(f"{report['trajectory']}: {report['original_duration_s']:.4g} s → {report['duration_s']:.4g} s; "
-              f"utilisation {report['original_utilisation']:.3f} → {report['utilisation']:.3f}")
-        for f in report.get("files", []):
-            print(f"wrote {f}")
-    sys.stdout.flush()
-    return 0
+    text = (f"{report['trajectory']}: {report['original_duration_s']:.4g} s → {report['duration_s']:.4g} s; "
+            f"utilisation {report['original_utilisation']:.3f} → {report['utilisation']:.3f}")
+    return print_report(report, args.json, text)
 
 
 def register(subparsers: Any) -> None:

@@ -9,12 +9,11 @@ Example::
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from typing import Any
 
 from .._io import output_dir
 from ..errors import InvalidInput
+from ._report import print_report
 
 __all__ = ["register", "run"]
 
@@ -47,14 +46,7 @@ def _run(args: argparse.Namespace) -> int:
     from ..machines.hybrid5dof.sizing import sizing_text
 
     report = run(args)
-    if args.json:
-        print(json.dumps(report, indent=2))
-    else:
-        print(sizing_text(report))
-        for f in report.get("files", []):
-            print(f"wrote {f}")
-    sys.stdout.flush()
-    return 0
+    return print_report(report, args.json, sizing_text(report))
 
 
 def register(subparsers: Any) -> None:

@@ -11,7 +11,7 @@ crossing is carried by φ5. Returned as :class:`~hybrid5dof.toolpath.ToolMotionP
   τ = 12 t / duration ∈ [0, 12] (ω = 10π/3 rad/s). In the report's 12 s the tool normal needs φ4 at
   14× its 12 rad/s rating: the sweeps next to the one through the saddle point pass 0.075 rad from
   the pole, where the axis' azimuth (so ψ) turns fast. The default 180 s keeps every joint within
-  its speed rating (peak φ4 0.95 of it); see docs/readme/toolpaths.md for the figures.
+  its speed rating (peak φ4 0.95 of it); see docs/toolpaths.md for the figures.
 * Dome: a sphere of radius R about ``centre``; the tip sweeps x = cx + A sin(2π n t / T) while
   y advances steadily from cy − B to cy + B (a smooth raster of n passes), z on the sphere.
 """
