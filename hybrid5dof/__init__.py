@@ -54,6 +54,7 @@ _LAZY_MODULES = (
     "plots",
     "reference",
     "studies",
+    "symbolic",
     "trajectory",
     "viz",
     "workspace",
