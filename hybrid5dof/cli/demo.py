@@ -28,7 +28,9 @@ def run_demo(out_dir: str | Path, *, progress: bool = True) -> tuple[Any, dict[s
     from ..simulation import simulate
 
     robot = load()
-    history = simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), 1e-3, progress=progress)
+    # the compiled loop where it supports the run (it does here); Pinocchio stays the reference path
+    history = simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), 1e-3, progress=progress,
+                       backend="auto")
     out = Path(out_dir)
     summary = write_outputs(history, out)
     note = None
@@ -48,7 +50,9 @@ def _run(args: argparse.Namespace) -> int:
     print("hybrid5dof demo: saddle path, computed torque (Kp = 25, Kd = 10), RK4 at 1 kHz")
     print(history.summary_text())
     speed = history.metadata["real_time_factor"]
-    print(f"done in {time.perf_counter() - start:.1f} s (simulation {speed:.1f}× real time)")
+    backend = history.metadata.get("backend", "pinocchio")
+    # a fresh process's compiled run includes loading (or, the first time, compiling) its kernels
+    print(f"done in {time.perf_counter() - start:.1f} s (simulation {speed:.1f}× real time, {backend} backend)")
     print(f"outputs in {args.out}/:")
     for path in summary["files"]:
         print(f"  {path}")
