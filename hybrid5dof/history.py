@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from ._io import writing
 from .errors import InvalidInput
-from .machine import Channel
+from .machine import Channel, hooks_of
 from .robot import prismatic_joints
 from .tool_poses import tool_poses
 
@@ -58,7 +58,8 @@ class History:
             access from ``q`` through ``robot`` (its machine's closed form, else Pinocchio).
         tool_ref: reference tool positions [m], (N, 3), or ``None`` (joint trajectories
             of robots without a tool reference).
-        channels: named extra signals with units, e.g. the hybrid's ``"X"`` and ``"F"``.
+        channels: named extra signals with units, e.g. the hybrid's ``"X"`` and ``"F"``; ``None``: the
+            robot's machine channels (``robot.machine.history_channels(q, qd, tau)``), computed on first access.
         joint_names: joint names, length nv.
         units: position unit of each joint (``"m"`` or ``"rad"``), length nv.
         metadata: trajectory, controller, integrator, dt, plant... (JSON-serialisable).
@@ -75,7 +76,7 @@ class History:
     qdd_ref: Array
     tool_pose: Array | None = field(default=None, repr=False, compare=False)
     tool_ref: Array | None = None
-    channels: dict[str, Channel] = field(default_factory=dict)
+    channels: dict[str, Channel] | None = field(default_factory=dict)
     joint_names: list[str] = field(default_factory=list)
     units: list[str] = field(default_factory=list)
     metadata: dict[str, Any] = field(default_factory=dict)
@@ -102,13 +103,9 @@ class History:
                 raise InvalidInput(f"History.{name} must have shape {shape}, got {value.shape}")
         if poses is None and self.robot is None:
             raise InvalidInput("History.tool_pose is needed when no robot is given to compute it from q")
-        if not isinstance(self.channels, dict) or not all(isinstance(c, Channel) for c in self.channels.values()):
-            raise InvalidInput(
-                f"History.channels must map names to hybrid5dof.machine.Channel, got {self.channels!r:.80}"
-            )
-        for name, channel in self.channels.items():
-            if channel.values.shape[0] != n:
-                raise InvalidInput(f"History channel {name!r} must have {n} rows, got shape {channel.values.shape}")
+        channels = self.__dict__.get("_channels")
+        if channels is not None:
+            _check_channels(channels, n)
         if not self.joint_names:
             self.joint_names = [f"q{i + 1}" for i in range(nv)]
         if not self.units:
@@ -159,8 +156,10 @@ class History:
         return int(self.t.shape[0] - 1)
 
     def __getstate__(self) -> dict[str, Any]:
-        """Pickled (and copied) without its robot (a Pinocchio model with meshes): the tool poses are computed first."""
+        """Pickled (and copied) without its robot (a Pinocchio model with meshes): the tool poses and the
+        channels are computed first."""
         self._poses()
+        self._channel_map()
         state = dict(self.__dict__)
         state["robot"] = None
         return state
@@ -176,6 +175,15 @@ class History:
                 )
             self.__dict__["_tool_pose"] = poses
         return poses
+
+    def _channel_map(self) -> dict[str, Channel]:
+        """The channels, the robot's machine channels computed from ``q``, ``qd``, ``tau`` on first use."""
+        channels = self.__dict__.get("_channels")
+        if channels is None:
+            channels = {} if self.robot is None else hooks_of(self.robot).history_channels(self.q, self.qd, self.tau)
+            _check_channels(channels, self.t.shape[0])
+            self.__dict__["_channels"] = channels
+        return channels
 
     # -- metrics ------------------------------------------------------------------------
     def summary(self, after: float = 0.0) -> dict[str, Any]:
@@ -350,6 +358,27 @@ def _set_tool_pose(self: History, value: Array | None) -> None:
 # tool_pose is a dataclass field (given or not at construction) read through a property, so that the
 # 4×4 poses (27 % of a History's bytes) are only computed when something asks for them
 History.tool_pose = property(_get_tool_pose, _set_tool_pose)  # type: ignore[assignment]
+
+
+def _check_channels(channels: Any, n: int) -> None:
+    if not isinstance(channels, dict) or not all(isinstance(c, Channel) for c in channels.values()):
+        raise InvalidInput(f"History.channels must map names to hybrid5dof.machine.Channel, got {channels!r:.80}")
+    for name, channel in channels.items():
+        if channel.values.shape[0] != n:
+            raise InvalidInput(f"History channel {name!r} must have {n} rows, got shape {channel.values.shape}")
+
+
+def _get_channels(self: History) -> dict[str, Channel]:
+    return self._channel_map()
+
+
+def _set_channels(self: History, value: dict[str, Channel] | None) -> None:
+    self.__dict__["_channels"] = value
+
+
+# channels too: the machine's extra signals (the hybrid's X1, X2, F1, F2: ~1 ms of a 12 s run at 1 kHz)
+# are computed when something reads them (summary, CSV, plots), not for every run
+History.channels = property(_get_channels, _set_channels)  # type: ignore[assignment]
 
 
 def _json_default(value: Any) -> Any:

@@ -32,11 +32,20 @@ def window_violations(robot: Any, q: Array, times: Array) -> list[Violation]:
     limits (:meth:`hybrid5dof.machine.MachineHooks.limit_violations`, e.g. the hybrid's screw strokes).
     """
     found: list[Violation] = []
-    prismatic = [unit == "m" for unit in joint_units(robot.model)]
-    for j, name in enumerate(robot.joint_names):
-        found += bound_violations(q[:, j], times, float(robot.q_lower[j]) - 1e-12, float(robot.q_upper[j]) + 1e-12,
-                                  name, j + 1, "position", not prismatic[j])
-    found += hooks_of(robot).limit_violations(q, times, list(robot.joint_names))
+    names = list(robot.joint_names)
+    lower = np.asarray(robot.q_lower, dtype=float) - 1e-12
+    upper = np.asarray(robot.q_upper, dtype=float) + 1e-12
+    # one pass over every joint (rows of the transposed copy: numpy reduces an (N, 5) array along its
+    # first axis ~10× slower); the per-joint report only for joints that leave their range or hold a NaN
+    columns = np.ascontiguousarray(np.asarray(q, dtype=float).T)
+    lowest, highest = columns.min(axis=1), columns.max(axis=1)
+    outside = np.flatnonzero((lowest < lower) | (highest > upper) | np.isnan(lowest))
+    if outside.size:
+        prismatic = [unit == "m" for unit in joint_units(robot.model)]
+        for j in outside.tolist():
+            found += bound_violations(q[:, j], times, float(lower[j]), float(upper[j]), names[j], j + 1, "position",
+                                      not prismatic[j])
+    found += hooks_of(robot).limit_violations(q, times, names)
     return sorted(found, key=lambda v: (v.first_time, v.number))
 
 
@@ -88,7 +97,8 @@ def build_history(robot: Any, plant: Any, trajectory: Any, controller: Any, reco
                   q_ref: Array, qd_ref: Array, qdd_ref: Array, info: dict[str, Any]) -> History:
     """The :class:`History` of a run from the recorder's q, v, q̈, τ (N, nv) and the reference at ``t``."""
     if hasattr(trajectory, "task"):
-        tool_ref = np.array(np.asarray(trajectory.task(t).p), dtype=float)
+        task = getattr(trajectory, "shared_task", trajectory.task)  # read only: copied here
+        tool_ref = np.array(np.asarray(task(t).p), dtype=float)
     else:  # a joint-space reference: the tool position it implies
         tool_ref = tool_poses(robot, q_ref)[:, :3, 3].copy()
     q, v = np.ascontiguousarray(record.q), np.ascontiguousarray(record.v)
@@ -108,6 +118,6 @@ def build_history(robot: Any, plant: Any, trajectory: Any, controller: Any, reco
     }
     return History(
         t=t, q=q, qd=v, qdd=record.qdd, tau=record.tau, q_ref=q_ref, qd_ref=qd_ref, qdd_ref=qdd_ref,
-        tool_ref=tool_ref, channels=hooks_of(robot).history_channels(q, v, record.tau),
+        tool_ref=tool_ref, channels=None,  # the machine's channels, computed on first access
         joint_names=list(robot.joint_names), units=joint_units(robot.model), metadata=metadata, robot=robot,
     )
