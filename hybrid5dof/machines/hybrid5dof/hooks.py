@@ -151,15 +151,18 @@ class HybridHooks(MachineHooks):
 
     def limit_violations(self, q: Array, times: Array, joint_names: list[str]) -> list[Violation]:
         """The φ2 singularity and the screw strokes (over the non-singular samples) passed by ``q`` (N, 5)."""
-        found = bound_violations(np.abs(q[:, 1]), times, -math.inf, parallel.SINGULAR_PHI2, joint_names[1], 2,
+        magnitude = np.abs(q[:, 1])
+        found = bound_violations(magnitude, times, -math.inf, parallel.SINGULAR_PHI2, joint_names[1], 2,
                                  "singularity", True)
-        ok = np.abs(q[:, 1]) < parallel.SINGULAR_PHI2
-        if np.any(ok):
+        ok = magnitude < parallel.SINGULAR_PHI2
+        every = bool(ok.all())
+        if every or np.any(ok):
             # rows already finite and short of the singularity (ok): the closure's formula without re-checks
-            X = np.column_stack(parallel.nut_positions(q[ok, 0], q[ok, 1], self.params.L3))
+            phi1, phi2, at = (q[:, 0], q[:, 1], times) if every else (q[ok, 0], q[ok, 1], times[ok])
             lo, hi = (float(x) for x in self.params.screw_stroke)
-            for j in range(2):
-                found += bound_violations(X[:, j], times[ok], lo, hi, f"X{j + 1}", j + 1, "stroke", False)
+            for j, x in enumerate(parallel.nut_positions(phi1, phi2, self.params.L3)):
+                if not (x.min() >= lo and x.max() <= hi):  # the report only for a stroke passed (or NaN)
+                    found += bound_violations(x, at, lo, hi, f"X{j + 1}", j + 1, "stroke", False)
         return found
 
     def feasibility_extras(self, q: Array, v: Array, a: Array, tau: Array, times: Array, joint_names: list[str],
