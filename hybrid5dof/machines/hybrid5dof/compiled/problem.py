@@ -5,11 +5,12 @@ closed loop as plant and controller model, one of the four built-in controllers,
 disturbance — and packs the numbers: parameter vectors (:mod:`.layout`), friction rows
 ``[viscous (5), coulomb (5), v_s]`` and the controller's gains. A robot's Pinocchio model is
 compared with the closed form at a probe state, so a model edited behind its ``params`` is refused
-rather than simulated wrongly.
+rather than simulated wrongly (at every call; what depends on the params only is computed once per robot).
 """
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from typing import Any
 
@@ -59,15 +60,42 @@ def friction_row(friction: Any) -> Array:
     return row
 
 
-def _check_against_pinocchio(robot: Any, p: Array, what: str) -> None:
+@dataclass
+class _Probe:
+    """What one robot's check needs beside its model: ``p`` and the closed form at the probe state."""
+
+    params: Params
+    armature: bytes
+    p: Array
+    M: Array
+    tau: Array
+    model: Any
+    data: Any
+
+
+# per robot object (its params are frozen; its model is compared again at every call)
+_PROBES: weakref.WeakKeyDictionary[Any, _Probe] = weakref.WeakKeyDictionary()
+
+
+def _probe(robot: Any, params: Params, armature: Array) -> _Probe:
+    """The robot's parameter vector and closed-form M, τ at the probe state, remembered per robot."""
     from . import _generated as gen
 
-    model = robot.model
-    data = model.createData()
-    M = np.empty((5, 5))
+    found = _PROBES.get(robot)
+    if found is not None and found.params is params and found.armature == armature.tobytes() \
+            and found.model is robot.model and len(found.data.oMi) == robot.model.njoints:
+        return found
+    p = parameter_vector(params, armature)
+    M, tau = np.empty((5, 5)), np.empty(5)
     gen.mass_matrix(_PROBE_Q, p, M)
-    tau = np.empty(5)
     gen.rnea(_PROBE_Q, _PROBE_V, _PROBE_A, p, tau)
+    found = _Probe(params, armature.tobytes(), p, M, tau, robot.model, robot.model.createData())
+    _PROBES[robot] = found
+    return found
+
+
+def _check_against_pinocchio(robot: Any, probe: _Probe, what: str) -> None:
+    model, data, M, tau = probe.model, probe.data, probe.M, probe.tau
     M_pin = pin.crba(model, data, _PROBE_Q)
     M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
     tau_pin = pin.rnea(model, data, _PROBE_Q, _PROBE_V, _PROBE_A)
@@ -90,9 +118,9 @@ def model_vector(robot: Any, what: str) -> tuple[Array, Array, bool]:
     params = getattr(robot, "params", None)
     if not isinstance(params, Params) or robot.nq != 5 or robot.nv != 5 or tuple(robot.joint_names) != JOINT_NAMES:
         raise Unsupported(f"the {what} {getattr(robot, 'name', '')!r} is not the hybrid machine's serial chain")
-    p = parameter_vector(params, np.asarray(robot.model.armature, dtype=float))
-    _check_against_pinocchio(robot, p, what)
-    return p, friction_row(getattr(robot, "friction", None)), False
+    probe = _probe(robot, params, np.asarray(robot.model.armature, dtype=float))
+    _check_against_pinocchio(robot, probe, what)
+    return probe.p, friction_row(getattr(robot, "friction", None)), False
 
 
 def _controller(controller: Any) -> tuple[int, Array, Any]:
