@@ -33,16 +33,17 @@ Array = NDArray[np.float64]
 
 def prefill(record: Any) -> None:
     """Set every recorder row to NaN, so that rows the integration never reached are recognisable."""
-    for name in ("states", "qdd", "tau"):
+    for name in ("q", "v", "qdd", "tau"):
         getattr(record, name).fill(np.nan)
 
 
 def _first_bad_state(record: Any, threshold: float, limit: int | None = None) -> int | None:
     """First row (of the first ``limit``, default all) whose q, v, q̈ or τ is non-finite or whose q, v
     exceeds ``threshold``, else ``None``."""
-    states, qdd, tau = record.states[:limit], record.qdd[:limit], record.tau[:limit]
+    q, v, qdd, tau = record.q[:limit], record.v[:limit], record.qdd[:limit], record.tau[:limit]
     with np.errstate(invalid="ignore"):
-        bad = (~np.isfinite(states).all(axis=1) | (np.abs(states) > threshold).any(axis=1)
+        bad = (~np.isfinite(q).all(axis=1) | (np.abs(q) > threshold).any(axis=1)
+               | ~np.isfinite(v).all(axis=1) | (np.abs(v) > threshold).any(axis=1)
                | ~np.isfinite(qdd).all(axis=1) | ~np.isfinite(tau).all(axis=1))
     rows = np.flatnonzero(bad)
     return int(rows[0]) if rows.size else None
@@ -53,7 +54,7 @@ def first_invalid_row(robot: Any, record: Any, threshold: float, *, checked: boo
 
     Args:
         robot: the simulated robot; its machine hooks decide the valid region.
-        record: the recorder (``states`` (N, 2nv), ``q`` (N, nq), ``qdd``, ``tau`` (N, nv)).
+        record: the recorder (``q`` (N, nq), ``v``, ``qdd``, ``tau`` (N, nv)).
         threshold: the divergence bound on |q|, |v| (SI).
         checked: every row after the first is known finite and within ``threshold`` (a loop that checked
             each step and finished, e.g. the compiled kernel): only the first row and the valid region are scanned.
@@ -93,8 +94,7 @@ def with_partial_history(exc: SimulationDiverged, rows: int, build: Callable[[An
     if rows < 1:
         exc.history = None
         return
-    part = SimpleNamespace(states=record.states[:rows], q=record.q[:rows], v=record.v[:rows],
-                           qdd=record.qdd[:rows], tau=record.tau[:rows])
+    part = SimpleNamespace(q=record.q[:rows], v=record.v[:rows], qdd=record.qdd[:rows], tau=record.tau[:rows])
     try:
         exc.history = build(part, rows)
     except Exception:  # the partial record is a bonus: never hide the divergence behind another error

@@ -39,13 +39,19 @@ CHECK_EVERY = 16
 class Recorder:
     """Preallocated arrays filled by :func:`integrate`: q, v, q̈, τ at each of ``n + 1`` instants.
 
-    ``states`` (n + 1, 2 nv) holds ``[q, v]`` rows; ``q`` and ``v`` are views of its halves.
+    ``states`` (n + 1, 2 nv) holds ``[q, v]`` rows; ``q`` and ``v`` are views of its halves. With
+    ``split=True`` (for a loop that writes q and v itself, e.g. a compiled kernel) ``q`` and ``v`` are
+    two contiguous arrays instead and ``states`` is ``None``.
     """
 
-    def __init__(self, n_samples: int, nv: int) -> None:
-        self.states = np.empty((n_samples, 2 * nv))
-        self.q = self.states[:, :nv]
-        self.v = self.states[:, nv:]
+    def __init__(self, n_samples: int, nv: int, *, split: bool = False) -> None:
+        if split:
+            self.states: Array | None = None
+            self.q, self.v = np.empty((n_samples, nv)), np.empty((n_samples, nv))
+        else:
+            self.states = np.empty((n_samples, 2 * nv))
+            self.q = self.states[:, :nv]
+            self.v = self.states[:, nv:]
         self.qdd = np.empty((n_samples, nv))
         self.tau = np.empty((n_samples, nv))
 
@@ -159,6 +165,8 @@ def _integrate_serial(plant: SerialPlant, law: Law, y0: Array, dt: float, n_step
     kq, kv, _, kx = zip(*(views(k) for k in ks), strict=True)
     scratch = np.empty(n)
     states, accels, taus = record.states, record.qdd, record.tau
+    if states is None:
+        raise InvalidInput("integrate needs a Recorder with states rows (split=False)")
     model, data, aba = plant.model, plant.data, pin.aba
     effort = None if plant.plain else plant.applied_effort
     has_states = y.size > ms

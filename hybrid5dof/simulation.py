@@ -34,9 +34,11 @@ __all__ = ["INTEGRATORS", "STABILITY_BOUNDS", "max_stable_step", "simulate"]
 
 Array = NDArray[np.float64]
 
-def _reference_arrays(trajectory: Any, times: Array, nv: int) -> tuple[Array, Array, Array]:
-    """The reference at ``times``: contiguous float64 q, qd, qdd (N, nv), all checked."""
-    batch = trajectory.joint(times)
+def _reference_arrays(trajectory: Any, times: Array, nv: int, shared: bool = False) -> tuple[Array, Array, Array]:
+    """The reference at ``times``: contiguous float64 q, qd, qdd (N, nv), all checked (``shared``: for a reader
+    that never changes them, e.g. the compiled loop: a trajectory's remembered rows, not copied)."""
+    read = trajectory.shared_joint if shared and hasattr(trajectory, "shared_joint") else trajectory.joint
+    batch = read(times)
     fields = []
     for field in ("q", "qd", "qdd"):
         value = np.ascontiguousarray(getattr(batch, field), dtype=float)
@@ -176,10 +178,13 @@ def simulate(
     if disturbance is not None and not callable(disturbance):
         raise InvalidInput(f"disturbance must be callable(t, q, v) -> tau_ext, got {disturbance!r}")
 
+    compiled, backend_note = choose_backend(backend, robot, plant, controller, closed_loop=closed_loop,
+                                            disturbance=disturbance)
     rk4 = integrator == "rk4"
     stride = 2 if rk4 else 1
     ref_times: Array = np.arange(stride * n_steps + 1, dtype=float) * (dt / stride)
-    q_rows, qd_rows, qdd_rows = _reference_arrays(trajectory, ref_times, robot.nv)
+    # the compiled loop only reads the rows (a Python controller might change the rows it is handed)
+    q_rows, qd_rows, qdd_rows = _reference_arrays(trajectory, ref_times, robot.nv, shared=compiled is not None)
     t = ref_times[::stride].copy()
     q_ref, qd_ref, qdd_ref = (rows[::stride].copy() for rows in (q_rows, qd_rows, qdd_rows))
     # the simulated window only, against the joint ranges and the machine's own hard limits
@@ -189,18 +194,17 @@ def simulate(
     if initial_offset is not None:
         q_start = q_start + robot.check_v(initial_offset, "initial_offset")
     v_start = qd_ref[0].copy() if v0 is None else robot.check_v(v0, "v0")
-    compiled, backend_note = choose_backend(backend, robot, plant, controller, closed_loop=closed_loop,
-                                            disturbance=disturbance)
     model = build_plant(robot, plant, closed_loop, disturbance) if compiled is None else None
     controller.reset()
     n_states = int(getattr(controller, "n_states", 0))
-    start_sample = JointSample(q_rows[0], qd_rows[0], qdd_rows[0])
+    start_sample = JointSample(q_ref[0].copy(), qd_ref[0].copy(), qdd_ref[0].copy())
     x0 = np.asarray(controller.initial_state(q_start, v_start, start_sample), dtype=float).reshape(-1)
     if x0.shape != (n_states,) or not np.all(np.isfinite(x0)):
         raise InvalidInput(f"controller.initial_state must return a finite ({n_states},) array, got {x0!r}")
-    record = Recorder(n_steps + 1, robot.nv)
-    prefill(record)  # NaN rows: what a divergence left unreached is recognisable (the partial History)
+    # the compiled loop writes q and v straight into contiguous arrays, and every row (NaN past a divergence)
+    record = Recorder(n_steps + 1, robot.nv, split=model is None)
     if model is not None:
+        prefill(record)  # NaN rows: what a divergence left unreached is recognisable (the partial History)
         y0 = np.concatenate([model.initial_state(q_start, v_start), x0])
         # compute at every stage, its result's shapes checked once here
         law = stage_law(controller, q_rows, qd_rows, qdd_rows, q0=q_start, v0=v_start, x0=x0)

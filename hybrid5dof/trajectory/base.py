@@ -93,6 +93,11 @@ class Trajectory:
         times, batched = as_times(t)
         return _unbatch(self._joint(times), batched)
 
+    def shared_joint(self, times: Array) -> JointSample:
+        """:meth:`joint` at the times ``times`` (N,) [s] for a caller that only reads the result and never
+        changes it: its arrays may be shared with the trajectory (e.g. a remembered query, not copied)."""
+        return self.joint(times)
+
     def _joint(self, times: Array) -> JointSample:
         raise NotImplementedError
 

@@ -51,6 +51,21 @@ class CartesianTrajectory(Trajectory):
         times, batched = as_times(t)
         return _unbatch(self._remembered("task", times, self._task), batched)
 
+    def shared_task(self, times: Array) -> TaskSample:
+        """:meth:`task` at ``times`` (N,) [s] for a caller that only reads it: remembered arrays are not copied."""
+        if type(self).task is not CartesianTrajectory.task:  # a subclass answers task() its own way
+            return self.task(times)
+        times, batched = as_times(times)
+        return _unbatch(self._remembered("task", times, self._task, share=True), batched)
+
+    def shared_joint(self, times: Array) -> JointSample:
+        """:meth:`joint` at ``times`` (N,) [s] for a caller that only reads it: remembered arrays are not copied."""
+        if type(self)._joint is not CartesianTrajectory._joint or type(self).joint is not Trajectory.joint:
+            # a subclass answers joint() its own way
+            return self.joint(times)
+        times, batched = as_times(times)
+        return _unbatch(self._remembered("joint", times, self._joint_rows, share=True), batched)
+
     def _task(self, times: Array) -> TaskSample:
         raise NotImplementedError
 
@@ -60,8 +75,9 @@ class CartesianTrajectory(Trajectory):
     def _joint_rows(self, times: Array) -> JointSample:
         return joint_from_task(self._task(times), times, self.psi, self.phi5, self.params)
 
-    def _remembered(self, kind: str, times: Array, compute: Any) -> Any:
-        """``compute(times)``, or copies of the last result of ``kind`` for equal times and attributes.
+    def _remembered(self, kind: str, times: Array, compute: Any, share: bool = False) -> Any:
+        """``compute(times)``, or copies of the last result of ``kind`` for equal times and attributes (with
+        ``share``, the remembered arrays themselves, which the caller must not change).
 
         A simulation asks for the same rows at every call (the reference at every stage time: ~10⁴ IK
         rows); repeated runs (gain tuning, studies, benchmarks) reuse them. One entry per kind, only
@@ -75,7 +91,7 @@ class CartesianTrajectory(Trajectory):
         entry = memo.get(kind)
         if entry is not None and entry[0].shape == times.shape and np.array_equal(entry[0], times) \
                 and entry[1] == state:
-            return type(entry[2])(*(field.copy() for field in entry[2]))
+            return entry[2] if share else type(entry[2])(*(field.copy() for field in entry[2]))
         result = compute(times)
         if times.size <= _MEMO_ROWS:
             memo[kind] = (times.copy(), state, type(result)(*(field.copy() for field in result)))

@@ -67,17 +67,17 @@ class CompiledBackend:
 
         setup = self._plan(robot, plant, controller, closed_loop, disturbance)
         kernels = load_kernels()
-        # q̈ and τ straight into the record when it holds them contiguous (the Recorder does); q and v are
-        # views of its state rows, filled from the kernel's own arrays
-        direct = [a if _contiguous(a, n_steps) else np.empty((n_steps + 1, 5)) for a in (record.qdd, record.tau)]
-        out = [np.empty((n_steps + 1, 5)), np.empty((n_steps + 1, 5)), *direct]
+        # straight into the record's arrays that are contiguous (all four of a Recorder(split=True); q̈, τ of
+        # one with states rows, whose q and v views are filled from the kernel's own arrays)
+        out = [a if _contiguous(a, n_steps) else np.empty((n_steps + 1, 5))
+               for a in (record.q, record.v, record.qdd, record.tau)]
         summary = np.empty((4, 5))
         status, step, component = kernels.integrate(
             *_arguments(setup, q0, v0, x0, q_rows, qd_rows, qdd_rows), setup.plant_p, setup.plant_friction,
             setup.plant_loop, float(dt), int(n_steps), integrator == "rk4", int(hold_every), float(threshold), True,
             *out, summary, _NO_TOOL, _NO_LENGTHS)
         # the rows the kernel wrote: all, or up to the divergence (status 1: `step` valid rows; status 2:
-        # the row with the non-finite effort too); the record's prefilled rows beyond stay as they were
+        # the row with the non-finite effort too); the rows beyond are set to NaN
         rows = n_steps + 1 if status == 0 else (int(step) if status == 1 else int(step) + 1)
         for target, source in zip((record.q, record.v, record.qdd, record.tau), out, strict=True):
             if target is not source:
