@@ -12,6 +12,7 @@ from __future__ import annotations
 import csv
 import json
 import zipfile
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -33,6 +34,9 @@ Array = NDArray[np.float64]
 _ARRAYS = ("t", "q", "qd", "qdd", "tau", "q_ref", "qd_ref", "qdd_ref", "tool_pose", "tool_ref")
 _OPTIONAL = ("tool_pose", "tool_ref")
 _CHANNEL_PREFIX = "channel:"
+#: Reference fields that may be given as read-only arrays (e.g. views of a trajectory's remembered rows): copied
+#: on first access, so a History's arrays are always its own.
+_COPIED_ON_READ = ("q_ref", "qd_ref", "qdd_ref")
 
 
 def joint_units(model: Any) -> list[str]:
@@ -84,7 +88,7 @@ class History:
 
     def __post_init__(self) -> None:
         for name in _ARRAYS:
-            value = self.__dict__.get("_tool_pose") if name == "tool_pose" else getattr(self, name)
+            value = self.__dict__.get("_" + name) if name in ("tool_pose", *_COPIED_ON_READ) else getattr(self, name)
             if value is not None and not isinstance(value, np.ndarray):
                 raise InvalidInput(f"History.{name} must be a numpy array, got {type(value).__name__}")
         if self.t.ndim != 1:
@@ -92,7 +96,7 @@ class History:
         n = self.t.shape[0]
         nv = self.q.shape[1] if self.q.ndim == 2 else -1
         for name in ("q", "qd", "qdd", "tau", "q_ref", "qd_ref", "qdd_ref"):
-            value = getattr(self, name)
+            value = self.__dict__["_" + name] if name in _COPIED_ON_READ else getattr(self, name)
             if value.shape[0] != n:
                 raise InvalidInput(f"History.{name} must have {n} rows (one per time sample), got shape {value.shape}")
             if value.shape != (n, nv):
@@ -345,21 +349,6 @@ class History:
                    metadata=info["metadata"])
 
 
-def _get_tool_pose(self: History) -> Array:
-    return self._poses()
-
-
-def _set_tool_pose(self: History, value: Array | None) -> None:
-    if isinstance(value, property):  # the dataclass default seen through the class attribute
-        value = None
-    self.__dict__["_tool_pose"] = value
-
-
-# tool_pose is a dataclass field (given or not at construction) read through a property, so that the
-# 4×4 poses (27 % of a History's bytes) are only computed when something asks for them
-History.tool_pose = property(_get_tool_pose, _set_tool_pose)  # type: ignore[assignment]
-
-
 def _check_channels(channels: Any, n: int) -> None:
     if not isinstance(channels, dict) or not all(isinstance(c, Channel) for c in channels.values()):
         raise InvalidInput(f"History.channels must map names to hybrid5dof.machine.Channel, got {channels!r:.80}")
@@ -368,17 +357,30 @@ def _check_channels(channels: Any, n: int) -> None:
             raise InvalidInput(f"History channel {name!r} must have {n} rows, got shape {channel.values.shape}")
 
 
-def _get_channels(self: History) -> dict[str, Channel]:
-    return self._channel_map()
+def _own_copy(key: str) -> Callable[[History], Array]:
+    def read(self: History) -> Array:
+        value: Array = self.__dict__[key]
+        if not value.flags.writeable:  # shared rows (simulate's compiled path): this History's own copy now
+            value = self.__dict__[key] = value.copy()
+        return value
+    return read
 
 
-def _set_channels(self: History, value: dict[str, Channel] | None) -> None:
-    self.__dict__["_channels"] = value
+def _lazy(key: str, read: Callable[[History], Any]) -> property:
+    """A dataclass field stored under ``key`` and read through ``read`` (which computes it on first use)."""
+    def store(self: History, value: Any) -> None:
+        self.__dict__[key] = None if isinstance(value, property) else value  # a property: the dataclass default
+    return property(read, store)
 
 
-# channels too: the machine's extra signals (the hybrid's X1, X2, F1, F2: ~1 ms of a 12 s run at 1 kHz)
-# are computed when something reads them (summary, CSV, plots), not for every run
-History.channels = property(_get_channels, _set_channels)  # type: ignore[assignment]
+# Fields read through properties, so that what most runs never read costs nothing: the 4×4 tool poses (27 % of a
+# History's bytes) and the machine's channels (the hybrid's X1, X2, F1, F2: ~1 ms of a 12 s run at 1 kHz) are
+# computed on first access; the references, when given read-only (simulate's compiled path hands views of the
+# trajectory's remembered rows, RK4: every other one), are copied on first access.
+History.tool_pose = _lazy("_tool_pose", History._poses)  # type: ignore[assignment]
+History.channels = _lazy("_channels", History._channel_map)  # type: ignore[assignment]
+for _name in _COPIED_ON_READ:
+    setattr(History, _name, _lazy("_" + _name, _own_copy("_" + _name)))
 
 
 def _json_default(value: Any) -> Any:

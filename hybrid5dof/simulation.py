@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import time
+import weakref
 from collections.abc import Callable
 from typing import Any
 
@@ -28,25 +29,42 @@ from .run_history import build_history, build_plant, check_window
 from .simulation_backend import choose_backend
 from .stage_law import stage_law
 from .step_bounds import STABILITY_BOUNDS, check_step, max_stable_step, step_counts
-from .trajectory import JointSample
+from .trajectory import JointSample, Trajectory
 
 __all__ = ["INTEGRATORS", "STABILITY_BOUNDS", "max_stable_step", "simulate"]
 
 Array = NDArray[np.float64]
 
+# shared reference rows already found finite (by id): a trajectory's remembered arrays, which no reader changes
+_FINITE: weakref.WeakValueDictionary[int, Any] = weakref.WeakValueDictionary()
+
+
 def _reference_arrays(trajectory: Any, times: Array, nv: int, shared: bool = False) -> tuple[Array, Array, Array]:
     """The reference at ``times``: contiguous float64 q, qd, qdd (N, nv), all checked (``shared``: for a reader
     that never changes them, e.g. the compiled loop: a trajectory's remembered rows, not copied)."""
-    read = trajectory.shared_joint if shared and hasattr(trajectory, "shared_joint") else trajectory.joint
-    batch = read(times)
+    # a trajectory that shares its rows (overrides Trajectory.shared_joint) hands out the same arrays again
+    own = getattr(type(trajectory), "shared_joint", Trajectory.shared_joint) is not Trajectory.shared_joint
+    batch = trajectory.shared_joint(times) if shared and own else trajectory.joint(times)
     fields = []
     for field in ("q", "qd", "qdd"):
         value = np.ascontiguousarray(getattr(batch, field), dtype=float)
-        if value.shape != (times.size, nv) or not np.all(np.isfinite(value)):
+        if value.shape != (times.size, nv) or not (_FINITE.get(id(value)) is value or np.all(np.isfinite(value))):
             raise InvalidInput(f"trajectory.joint(t).{field} must be finite with shape ({times.size}, {nv}), "
                                f"got shape {value.shape}")
+        if shared and own:
+            _FINITE[id(value)] = value
         fields.append(value)
     return fields[0], fields[1], fields[2]
+
+
+def _samples(rows: Array, stride: int, shared: bool) -> Array:
+    """The reference rows at the sample times: a copy, or (``shared`` rows) a read-only view that the History
+    copies when it is first read (most runs never read it: ~0.5 ms of a 12 s RK4 run at 1 kHz)."""
+    if not shared:
+        return rows[::stride].copy()
+    view = rows[::stride]
+    view.setflags(write=False)
+    return view
 
 
 def _require(value: Any, what: str, attributes: tuple[str, ...]) -> None:
@@ -186,7 +204,7 @@ def simulate(
     # the compiled loop only reads the rows (a Python controller might change the rows it is handed)
     q_rows, qd_rows, qdd_rows = _reference_arrays(trajectory, ref_times, robot.nv, shared=compiled is not None)
     t = ref_times[::stride].copy()
-    q_ref, qd_ref, qdd_ref = (rows[::stride].copy() for rows in (q_rows, qd_rows, qdd_rows))
+    q_ref, qd_ref, qdd_ref = (_samples(rows, stride, compiled is not None) for rows in (q_rows, qd_rows, qdd_rows))
     # the simulated window only, against the joint ranges and the machine's own hard limits
     ignored = check_window(robot, trajectory, q_ref, t, allow=allow_limit_violations)
 
