@@ -151,6 +151,8 @@ class HybridHooks(MachineHooks):
 
     def limit_violations(self, q: Array, times: Array, joint_names: list[str]) -> list[Violation]:
         """The φ2 singularity and the screw strokes (over the non-singular samples) passed by ``q`` (N, 5)."""
+        if q.shape[0] and self._clear_of_limits(q[:, 0], q[:, 1]):
+            return []
         magnitude = np.abs(q[:, 1])
         found = bound_violations(magnitude, times, -math.inf, parallel.SINGULAR_PHI2, joint_names[1], 2,
                                  "singularity", True)
@@ -164,6 +166,17 @@ class HybridHooks(MachineHooks):
                 if not (x.min() >= lo and x.max() <= hi):  # the report only for a stroke passed (or NaN)
                     found += bound_violations(x, at, lo, hi, f"X{j + 1}", j + 1, "stroke", False)
         return found
+
+    def _clear_of_limits(self, phi1: Array, phi2: Array) -> bool:
+        """True when the columns' extremes alone show every row short of the singularity and inside both
+        strokes by 1e-9 m: X = φ1 ∓ (L3/2) tan φ2 with tan increasing on the non-singular range (else: check rows)."""
+        lo1, hi1, lo2, hi2 = float(phi1.min()), float(phi1.max()), float(phi2.min()), float(phi2.max())
+        if not -parallel.SINGULAR_PHI2 < lo2 <= hi2 < parallel.SINGULAR_PHI2 or not math.isfinite(lo1 + hi1):
+            return False
+        half, low_tan, high_tan = 0.5 * self.params.L3, math.tan(lo2), math.tan(hi2)
+        lo, hi = (float(x) for x in self.params.screw_stroke)
+        ends = (lo1 - half * high_tan, hi1 - half * low_tan, lo1 + half * low_tan, hi1 + half * high_tan)
+        return lo + 1e-9 < min(ends) and max(ends) < hi - 1e-9
 
     def feasibility_extras(self, q: Array, v: Array, a: Array, tau: Array, times: Array, joint_names: list[str],
                            *, closed_loop: Any = None) -> FeasibilityExtras:
