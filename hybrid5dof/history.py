@@ -36,7 +36,7 @@ _OPTIONAL = ("tool_pose", "tool_ref")
 _CHANNEL_PREFIX = "channel:"
 #: Reference fields that may be given as read-only arrays (e.g. views of a trajectory's remembered rows): copied
 #: on first access, so a History's arrays are always its own.
-_COPIED_ON_READ = ("q_ref", "qd_ref", "qdd_ref")
+_COPIED_ON_READ = ("q_ref", "qd_ref", "qdd_ref", "tool_ref")
 
 
 def joint_units(model: Any) -> list[str]:
@@ -101,8 +101,8 @@ class History:
                 raise InvalidInput(f"History.{name} must have {n} rows (one per time sample), got shape {value.shape}")
             if value.shape != (n, nv):
                 raise InvalidInput(f"History.{name} must have shape ({n}, {nv}), got {value.shape}")
-        poses = self.__dict__.get("_tool_pose")
-        for name, value, shape in (("tool_pose", poses, (n, 4, 4)), ("tool_ref", self.tool_ref, (n, 3))):
+        poses, tool_ref = self.__dict__.get("_tool_pose"), self.__dict__.get("_tool_ref")
+        for name, value, shape in (("tool_pose", poses, (n, 4, 4)), ("tool_ref", tool_ref, (n, 3))):
             if value is not None and value.shape != shape:
                 raise InvalidInput(f"History.{name} must have shape {shape}, got {value.shape}")
         if poses is None and self.robot is None:
@@ -360,7 +360,7 @@ def _check_channels(channels: Any, n: int) -> None:
 def _own_copy(key: str) -> Callable[[History], Array]:
     def read(self: History) -> Array:
         value: Array = self.__dict__[key]
-        if not value.flags.writeable:  # shared rows (simulate's compiled path): this History's own copy now
+        if value is not None and not value.flags.writeable:  # shared rows (simulate's compiled path): copy now
             value = self.__dict__[key] = value.copy()
         return value
     return read

@@ -97,8 +97,12 @@ def build_history(robot: Any, plant: Any, trajectory: Any, controller: Any, reco
                   q_ref: Array, qd_ref: Array, qdd_ref: Array, info: dict[str, Any]) -> History:
     """The :class:`History` of a run from the recorder's q, v, q̈, τ (N, nv) and the reference at ``t``."""
     if hasattr(trajectory, "task"):
-        task = getattr(trajectory, "shared_task", trajectory.task)  # read only: copied here
-        tool_ref = np.array(np.asarray(task(t).p), dtype=float)
+        shared = getattr(trajectory, "shared_task", None)  # remembered rows: a read-only view the History copies
+        if shared is not None:
+            tool_ref = np.asarray(shared(t).p, dtype=float).view()
+            tool_ref.setflags(write=False)
+        else:
+            tool_ref = np.array(np.asarray(trajectory.task(t).p), dtype=float)
     else:  # a joint-space reference: the tool position it implies
         tool_ref = tool_poses(robot, q_ref)[:, :3, 3].copy()
     q, v = np.ascontiguousarray(record.q), np.ascontiguousarray(record.v)

@@ -125,6 +125,9 @@ class HybridHooks(MachineHooks):
 
     def first_outside_valid_region(self, q: Array) -> tuple[int, str] | None:
         """The first row of ``q`` (N, 5) at or past the singularity and why (vectorised), else ``None``."""
+        limit = parallel.SINGULAR_PHI2
+        if q.shape[0] and -limit < float(q[:, 1].min()) <= float(q[:, 1].max()) < limit:
+            return None  # every row short of it (the column's extremes; a NaN fails this and is found below)
         rows = np.flatnonzero(~(np.abs(q[:, 1]) < parallel.SINGULAR_PHI2))
         if rows.size == 0:
             return None
