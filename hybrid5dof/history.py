@@ -122,7 +122,7 @@ class History:
     # -- derived ------------------------------------------------------------------------
     def channel(self, name: str) -> Array | None:
         """Values (N, k) of the channel ``name``, or ``None`` when this run has no such channel."""
-        found = self.channels.get(name)
+        found = self._channel_map().get(name)
         return None if found is None else found.values
 
     @property
@@ -137,7 +137,7 @@ class History:
 
     def effort_channels(self) -> dict[str, Channel]:
         """The channels of kind ``"effort"`` (shown beside the joint efforts in plots and the HTML panel)."""
-        return {name: c for name, c in self.channels.items() if c.kind == "effort"}
+        return {name: c for name, c in self._channel_map().items() if c.kind == "effort"}
 
     @property
     def error(self) -> Array:
@@ -226,9 +226,9 @@ class History:
             "max_tool_error_m": None if tool_norm is None else float(np.max(tool_norm)),
             "peak_tau": np.max(np.abs(self.tau), axis=0).tolist(),
             "channels": {name: {"labels": list(c.labels), "unit": c.unit, "kind": c.kind, "peak": c.peaks()}
-                         for name, c in self.channels.items()},
+                         for name, c in self._channel_map().items()},
         }
-        for channel in self.channels.values():
+        for channel in self._channel_map().values():
             if channel.summary_key is not None:
                 summary[channel.summary_key] = channel.peaks()
         summary["metadata"] = dict(self.metadata)
@@ -287,7 +287,7 @@ class History:
         if self.tool_ref is not None:
             names += [f"tool_ref_{c} [m]" for c in "xyz"]
             cols.append(self.tool_ref)
-        for channel in self.channels.values():
+        for channel in self._channel_map().values():
             names += [f"{label} [{channel.unit}]" for label in channel.labels]
             cols.append(channel.values)
         return names, cols
@@ -308,9 +308,9 @@ class History:
         """Write every array, the channels and the metadata (as JSON) to a compressed ``.npz``; returns the path."""
         path = Path(path)
         arrays = {name: getattr(self, name) for name in _ARRAYS if getattr(self, name) is not None}
-        arrays.update({_CHANNEL_PREFIX + name: c.values for name, c in self.channels.items()})
+        arrays.update({_CHANNEL_PREFIX + name: c.values for name, c in self._channel_map().items()})
         channels = {name: {"labels": list(c.labels), "unit": c.unit, "kind": c.kind, "description": c.description,
-                           "summary_key": c.summary_key} for name, c in self.channels.items()}
+                           "summary_key": c.summary_key} for name, c in self._channel_map().items()}
         info = {"joint_names": self.joint_names, "units": self.units, "metadata": self.metadata, "channels": channels}
         if path.suffix != ".npz":  # numpy would append it, and the returned path would not exist
             path = path.with_name(path.name + ".npz")
