@@ -6,7 +6,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import BSpline, CubicSpline, make_interp_spline
 
 from ..errors import InvalidInput
 from .base import JointSample, Trajectory, as_finite_array
@@ -35,7 +34,10 @@ class WaypointSpline(Trajectory):
     def __init__(self, knot_times: Array, waypoints: Array, kind: str) -> None:
         self.knot_times, self.waypoints, self.kind = knot_times, waypoints, kind
         super().__init__(f"{kind} waypoint spline", float(knot_times[-1]), waypoints.shape[1])
-        self._spline: CubicSpline | BSpline
+        # scipy.interpolate here, not at import: it costs ≈ 0.3 s and `import hybrid5dof` loads this module
+        from scipy.interpolate import CubicSpline, make_interp_spline
+
+        self._spline: Any
         if kind == "cubic":
             self._spline = CubicSpline(knot_times, waypoints, axis=0, bc_type="clamped")
         else:
