@@ -15,6 +15,8 @@ from .closures import (
     ClosureResidual,
     LoopClosure,
     build_constraints,
+    closure_drift,
+    closure_jacobian,
     closure_kinematics,
     closure_residuals,
     constraint_jacobian,
