@@ -5,7 +5,8 @@
   massless-body regularisation and the tree-level constrained forward dynamics;
 * :class:`ClosureMap`, :class:`JacobianClosureMap` — independent coordinates (tree configuration,
   velocity map ``G``, ``Ġ q̇``, the machine's singularity rule);
-* :class:`ClosedLoopMachine` — forward and inverse dynamics, M, h, g in the independent coordinates.
+* :class:`ClosedLoopMachine` — forward and inverse dynamics, M, h, g in the independent coordinates;
+* :func:`solver_settings` — the checked solver settings every closed-loop loader takes.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from .closures import (
 )
 from .machine import ClosedLoopMachine
 from .regularisation import massless_joints, regularisation
+from .settings import SolverSettings, solver_settings
 from .tree import ConstrainedTree, build_constrained_tree
 
 __all__ = [
@@ -32,6 +34,7 @@ __all__ = [
     "ConstrainedTree",
     "JacobianClosureMap",
     "LoopClosure",
+    "SolverSettings",
     "build_constrained_tree",
     "build_constraints",
     "closure_drift",
@@ -41,4 +44,5 @@ __all__ = [
     "constraint_jacobian",
     "massless_joints",
     "regularisation",
+    "solver_settings",
 ]

@@ -10,8 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..._checks import as_finite_float, as_vector
-from ...constrained import ClosedLoopMachine, build_constrained_tree
+from ...constrained import ClosedLoopMachine, build_constrained_tree, solver_settings
 from ...errors import InvalidInput, SingularConfiguration
 from ...machine import MachineHooks
 from .closure import CLOSURE, FiveBarClosureMap
@@ -62,18 +61,12 @@ def load_five_bar(
     p = REFERENCE if params is None else params
     if not isinstance(p, FiveBarParams):
         raise InvalidInput(f"params must be a FiveBarParams, got {type(p).__name__}")
-    kp, kd = (float(x) for x in as_vector(baumgarte, 2, "baumgarte"))
-    if kp < 0.0 or kd < 0.0:
-        raise InvalidInput(f"baumgarte gains (Kp, Kd) must be ≥ 0, got ({kp}, {kd})")
-    if not as_finite_float(mu, "mu") > 0.0 or not as_finite_float(accuracy, "accuracy") > 0.0:
-        raise InvalidInput(f"mu and accuracy must be > 0, got mu={mu!r}, accuracy={accuracy!r}")
-    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
-        raise InvalidInput(f"max_iter must be an integer ≥ 1, got {max_iter!r}")
+    settings = solver_settings(baumgarte, accuracy, mu, max_iter)
     model = build_tree(p)
     closure_map = FiveBarClosureMap(model, p)
     actuated = closure_map.independent  # θ1, θ2 are the motors' joints
     tree = build_constrained_tree(
-        model, (CLOSURE,), actuated, kp=kp, kd=kd, accuracy=float(accuracy), mu=float(mu), max_iter=int(max_iter),
+        model, (CLOSURE,), actuated, **settings._asdict(),
         probe=closure_map.tree_configuration(np.radians([120.0, 60.0])), name="five-bar",
     )
     return ClosedLoopMachine(tree, closure_map, actuated, name="five_bar", hooks=FiveBarHooks(closure_map), params=p)

@@ -30,8 +30,8 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from ..._checks import as_finite_float, as_vector
-from ...constrained import ClosedLoopMachine, ClosureResidual, ConstrainedTree
+from ..._checks import as_vector
+from ...constrained import ClosedLoopMachine, ClosureResidual, ConstrainedTree, solver_settings
 from ...dynamics import JointFriction, fast_triple, fast_vector
 from ...errors import InvalidInput, JointLimitViolation
 from . import loop_kinematics as lk
@@ -345,10 +345,6 @@ class ClosedLoopRobot:
         return float(pin.computePotentialEnergy(self.model, self.data, as_vector(q_tree, 11, "q_tree")))
 
 
-def _is_integer(value: Any) -> bool:
-    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
-
-
 def load_closed_loop(
     params: Params | None = None,
     *,
@@ -377,21 +373,7 @@ def load_closed_loop(
     p = REFERENCE if params is None else params
     if not isinstance(p, Params):
         raise InvalidInput(f"params must be a hybrid5dof.Params, got {type(p).__name__}")
-    kp, kd = (float(x) for x in as_vector(baumgarte, 2, "baumgarte"))
-    if kp < 0.0 or kd < 0.0:
-        raise InvalidInput(f"baumgarte gains (Kp, Kd) must be ≥ 0, got ({kp}, {kd})")
-    if not as_finite_float(accuracy, "accuracy") > 0.0:
-        raise InvalidInput(f"accuracy must be > 0, got {accuracy!r}")
-    if not as_finite_float(mu, "mu") > 0.0:
-        raise InvalidInput(f"mu must be > 0 (redundant 6D closures of a planar loop), got {mu!r}")
-    if not _is_integer(max_iter) or max_iter < 1:
-        raise InvalidInput(f"max_iter must be an integer ≥ 1, got {max_iter!r}")
-    if refinements is not None and (not _is_integer(refinements) or refinements < 0):
-        raise InvalidInput(f"refinements must be None or an integer ≥ 0, got {refinements!r}")
-    loop = build_loop_model(
-        p, kp=kp, kd=kd, accuracy=float(accuracy), mu=float(mu), max_iter=int(max_iter),
-        refinements=None if refinements is None else int(refinements),
-    )
+    loop = build_loop_model(p, **solver_settings(baumgarte, accuracy, mu, max_iter, refinements)._asdict())
     robot = ClosedLoopRobot(loop, p)
     check_serial_mass_matrix(robot.serial_model())
     return robot
