@@ -20,6 +20,7 @@ from ...._io import output_dir, write_text
 from ....errors import InvalidInput
 from .._resolve import resolve_params
 from ..params import Params
+from ._axes import figure as _figure
 
 __all__ = ["FIGURES", "FigureRecord", "make_figures", "write_index"]
 
@@ -34,15 +35,6 @@ class FigureRecord:
     how: str = ""
     report: str = ""
     toolkit: str = ""
-
-
-def _figure(size: tuple[float, float], layout: Any = "constrained") -> Any:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=size, layout=layout)
-    FigureCanvasAgg(fig)
-    return fig
 
 
 def _fig02(out: Path, p: Params, ctx: dict[str, Any]) -> FigureRecord:

@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 from .._resolve import resolve_params
 from ..kinematics import forward
 from ..params import Params
+from ._axes import figure, label_mm_axes_3d
 from .schematic import draw_stick_robot
 
 __all__ = ["Playback", "kinematic_playback", "plot_playback", "plot_reference_path", "plot_stick_playback"]
@@ -56,15 +57,6 @@ def kinematic_playback(trajectory: Any, dt: float = 0.01, params: Params | None 
     return Playback(str(trajectory.name), t, q, tool, ref, float(np.max(np.linalg.norm(tool - ref, axis=1))))
 
 
-def _figure(size: tuple[float, float]) -> Any:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=size, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
 def _scaled(j: int, values: Array) -> tuple[Array, str]:
     return (1e3 * values, "mm") if _PRISMATIC[j] else (np.degrees(values), "deg")
 
@@ -72,7 +64,7 @@ def _scaled(j: int, values: Array) -> tuple[Array, str]:
 def plot_playback(pb: Playback, path: str | Path, params: Params | None = None) -> Path:
     """Fig. 11: tool x, y, z and the five joints against time, from IK alone; writes a PNG."""
     p = resolve_params(params)
-    fig = _figure((11, 10))
+    fig = figure((11, 10))
     axes = fig.subplots(5, 2, sharex=True)
     for k, axis in enumerate("xyz"):
         ax = axes[k, 0]
@@ -109,10 +101,8 @@ def plot_playback(pb: Playback, path: str | Path, params: Params | None = None) 
 
 def plot_stick_playback(pb: Playback, path: str | Path, params: Params | None = None, poses: int = 7) -> Path:
     """Fig. 10: the robot as a stick figure at ``poses`` instants along the path, with the tool path; PNG."""
-    from matplotlib.ticker import MaxNLocator
-
     p = resolve_params(params)
-    fig = _figure((9, 7))
+    fig = figure((9, 7))
     ax = fig.add_subplot(projection="3d")
     ref = 1e3 * pb.tool_ref
     ax.plot(ref[:, 0], ref[:, 1], ref[:, 2], "r-", lw=1.2, label="tool path")
@@ -123,11 +113,7 @@ def plot_stick_playback(pb: Playback, path: str | Path, params: Params | None = 
     ax.plot(rail[:, 0], rail[:, 1], rail[:, 2], color="0.6", lw=1.0, ls="--", label="rail axis (φ1)")
     pts = np.vstack([ref, rail, [[0.0, 0.0, 0.0]]])
     ax.set_box_aspect(tuple(np.maximum(np.ptp(pts, axis=0), 400.0)), zoom=0.92)
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        axis.set_major_locator(MaxNLocator(4))
-    ax.set_xlabel("x [mm]", labelpad=6)
-    ax.set_ylabel("y [mm]", labelpad=8)
-    ax.set_zlabel("z [mm]", labelpad=8)
+    label_mm_axes_3d(ax)
     ax.view_init(elev=20, azim=-40)
     ax.legend(fontsize=8, loc="upper left")
     ax.set_title(f"{pb.name}: the robot at {poses} instants (later = darker), joints from IK", fontsize=10)
@@ -143,7 +129,7 @@ def plot_reference_path(trajectory: Any, path: str | Path, params: Params | None
     """
     p = resolve_params(params)
     pb = kinematic_playback(trajectory, dt, p)
-    fig = _figure((12, 5.5))
+    fig = figure((12, 5.5))
     layout = fig.add_gridspec(1, 2, width_ratios=(1.3, 1.0))
     ax = fig.add_subplot(layout[0], projection="3d")
     ref = 1e3 * pb.tool_ref
@@ -153,14 +139,8 @@ def plot_reference_path(trajectory: Any, path: str | Path, params: Params | None
     if outside.any():
         ax.scatter(ref[outside, 0], ref[outside, 1], ref[outside, 2], color="r", s=3, label="φ2 beyond its limit")
     ax.scatter(*ref[0], color="g", s=25, label="start")
-    from matplotlib.ticker import MaxNLocator
-
     ax.set_box_aspect(tuple(np.maximum(np.ptp(ref, axis=0), 100.0)), zoom=0.9)
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        axis.set_major_locator(MaxNLocator(4))
-    ax.set_xlabel("x [mm]", labelpad=6)
-    ax.set_ylabel("y [mm]", labelpad=8)
-    ax.set_zlabel("z [mm]", labelpad=8)
+    label_mm_axes_3d(ax)
     ax.legend(fontsize=8, loc="upper left")
     side = fig.add_subplot(layout[1])
     side.plot(pb.t, np.degrees(phi2), lw=1.2, label="φ2 needed (IK)")

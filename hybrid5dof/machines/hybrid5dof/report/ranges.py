@@ -13,6 +13,7 @@ from typing import Any
 
 from .._resolve import resolve_params
 from ..params import Params
+from ._axes import figure
 
 __all__ = ["RANGES", "REPORT_LOWER", "REPORT_UPPER", "plot_joint_ranges", "ranges_params", "report_ranges_params"]
 
@@ -56,17 +57,13 @@ def plot_joint_ranges(path: Any, params: Params | None = None, dt: float = 0.005
 
     The paths' needs come from their inverse kinematics without limits (:mod:`.playback`).
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
     from ..report_paths import lissajous, saddle
     from .playback import kinematic_playback
 
     p = resolve_params(params)
     needs = {name: kinematic_playback(traj, dt, p).q for name, traj in (("saddle", saddle(p)),
                                                                        ("Lissajous", lissajous(p)))}
-    fig = Figure(figsize=(11, 4.2), layout="constrained")
-    FigureCanvasAgg(fig)
+    fig = figure((11, 4.2))
     axes = fig.subplots(1, 3)
     units = (("φ1", 1e3, "mm"), ("φ2", math.degrees(1.0), "deg"), ("φ3", 1e3, "mm"))
     for j, (ax, (name, scale, unit)) in enumerate(zip(axes, units, strict=True)):

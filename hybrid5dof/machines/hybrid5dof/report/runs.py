@@ -18,6 +18,7 @@ import numpy as np
 
 from .._resolve import resolve_params
 from ..params import Params
+from ._axes import figure
 
 __all__ = [
     "FIG19_OFFSET", "computed_torque_offset", "joint_pid_saddle", "plot_convergence", "plot_pid_claim",
@@ -66,11 +67,7 @@ def computed_torque_offset(offset: Any = FIG19_OFFSET, params: Params | None = N
 
 def plot_convergence(history: Any, path: str | Path, omega: float = 5.0) -> Path:
     """Fig. 19's convergence: |e_j(t)| / |e_j(0)| per joint (log scale) against ``(1 + ωt) e^{−ωt}``; PNG."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(8, 4.8), layout="constrained")
-    FigureCanvasAgg(fig)
+    fig = figure((8, 4.8))
     ax = fig.add_subplot()
     error = np.abs(np.asarray(history.error))
     start = error[0]
@@ -97,11 +94,7 @@ def plot_convergence(history: Any, path: str | Path, omega: float = 5.0) -> Path
 
 def plot_pid_claim(history: Any, path: str | Path) -> Path:
     """The joint PID on the saddle: each joint's error against time, with the report's claim and the peaks; PNG."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(10, 6.5), layout="constrained")
-    FigureCanvasAgg(fig)
+    fig = figure((10, 6.5))
     lin, ang = fig.subplots(2, 1, sharex=True)
     error = np.asarray(history.error)
     peak = np.max(np.abs(error), axis=0)

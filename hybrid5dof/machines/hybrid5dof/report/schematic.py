@@ -16,6 +16,7 @@ from ....dh.table import chain_transforms
 from .._resolve import resolve_params
 from ..dh_table import hybrid_dh_table
 from ..params import Params
+from ._axes import label_mm_axes_3d
 
 __all__ = ["SCHEMATIC_Q", "dh_frames", "draw_dh_schematic", "draw_stick_robot"]
 
@@ -89,13 +90,7 @@ def draw_dh_schematic(fig: Any, q: Any = SCHEMATIC_Q, params: Params | None = No
                 color="0.1")
     pts = 1e3 * origins
     ax.set_box_aspect(tuple(np.maximum(np.ptp(np.vstack([pts, rail]), axis=0), 500.0)))
-    from matplotlib.ticker import MaxNLocator
-
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        axis.set_major_locator(MaxNLocator(4))
-    ax.set_xlabel("x0 [mm]", labelpad=6)
-    ax.set_ylabel("y0 [mm]", labelpad=8)
-    ax.set_zlabel("z0 [mm]", labelpad=8)
+    label_mm_axes_3d(ax, "0")
     ax.view_init(elev=18, azim=-35)
     ax.set_title("DH frames {0}–{6}: x red, y green, z blue", fontsize=10)
     _dh_text(fig, q, p)
