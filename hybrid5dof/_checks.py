@@ -57,22 +57,31 @@ def _refused_entry(value: Any) -> Any:
     return None
 
 
+def _real_array(value: Any, must: str, name_entry: bool = True) -> NDArray[np.float64]:
+    """``value`` as a float array, else :class:`InvalidInput` saying ``"{must}, got …"``.
+
+    ``name_entry`` adds the first refused entry of a sequence to the message. A Python float or a
+    real-kind ndarray (the hot paths) skips the entry walk.
+    """
+    if type(value) is not float and not (isinstance(value, np.ndarray) and value.dtype.kind in _REAL_KINDS):
+        refused = _refused_entry(value)
+        if refused is not None:
+            entry = ""
+            if name_entry and refused is not value:
+                entry = f": {type(refused).__name__} {refused!r:.40} is not a real number"
+            raise InvalidInput(f"{must}, got {value!r:.80}{entry} (strings, bools and complex numbers are refused)")
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"{must}, got {value!r}") from exc
+
+
 def as_float_array(value: Any, name: str) -> NDArray[np.float64]:
     """``value`` as a float array of its own shape (NaN and inf kept), else :class:`InvalidInput` naming ``name``.
 
     Only real numbers pass: strings (even numeric ones), bools and complex numbers are refused.
     """
-    if not (isinstance(value, np.ndarray) and value.dtype.kind in _REAL_KINDS):
-        refused = _refused_entry(value)
-        if refused is not None:
-            entry = "" if refused is value else f": {type(refused).__name__} {refused!r:.40} is not a real number"
-            raise InvalidInput(f"{name} must be numeric, got {value!r:.80}{entry} (strings, bools and complex "
-                               "numbers are refused)")
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"{name} must be numeric, got {value!r}") from exc
-    return array
+    return _real_array(value, f"{name} must be numeric")
 
 
 def _require_finite(array: NDArray[np.float64], name: str) -> None:
@@ -226,15 +235,7 @@ def as_times(t: Any) -> tuple[Array, bool]:
         InvalidInput: ``t`` is not a scalar or a 1-D array, or holds NaN/inf, a string, a bool or a
             complex number.
     """
-    if type(t) is not float and not (isinstance(t, np.ndarray) and t.dtype.kind in _REAL_KINDS):
-        refused = _refused_entry(t)  # a Python float (the hot path) skips this walk
-        if refused is not None:
-            raise InvalidInput(f"t must be a number or a 1-D array of times in s, got {t!r:.80} (strings, bools "
-                               "and complex numbers are refused)")
-    try:
-        times = np.asarray(t, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"t must be a number or a 1-D array of times in s, got {t!r}") from exc
+    times = _real_array(t, "t must be a number or a 1-D array of times in s", name_entry=False)
     if times.ndim > 1:
         raise InvalidInput(f"t must be a scalar or have shape (N,), got shape {times.shape}")
     if not np.all(np.isfinite(times)):
