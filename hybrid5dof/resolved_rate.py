@@ -115,8 +115,9 @@ def resolved_rates(
         raise InvalidInput(f"rcond must be in [0, 1), got {rcond!r}")
     J = np.asarray(robot.jacobian(q, reference, frame), dtype=float)
     WJ = w[:, None] * J
-    sigma = np.linalg.svd(WJ, compute_uv=False)
-    rank = int(np.sum(sigma > cut * sigma[0])) if sigma.size and sigma[0] > 0 else 0
+    U, sigma, Vt = np.linalg.svd(WJ, full_matrices=False)
+    kept = sigma > cut * sigma[0] if sigma.size else np.zeros(0, dtype=bool)  # all False when W J = 0
+    rank = int(np.count_nonzero(kept))
     full = min(WJ.shape)
     condition = float(sigma[0] / sigma[full - 1]) if rank == full else float("inf")
     if lam > 0.0:
@@ -125,7 +126,9 @@ def resolved_rates(
         rhs = np.concatenate([w * xi, np.zeros(J.shape[1])])
         qdot = np.linalg.lstsq(stacked, rhs, rcond=None)[0]
     else:
-        qdot = np.linalg.pinv(WJ, rcond=cut) @ (w * xi)
+        # the pseudo-inverse from the SVD above (what np.linalg.pinv(WJ, rcond=cut) would compute again)
+        inverse_sigma = np.divide(1.0, sigma, out=np.zeros_like(sigma), where=kept)
+        qdot = Vt.T @ (inverse_sigma * (U.T @ (w * xi)))
     realised = J @ qdot
     residual = xi - realised
     return ResolvedRate(qdot=qdot, twist=xi, realised=realised, residual=residual,
