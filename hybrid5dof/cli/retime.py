@@ -16,8 +16,9 @@ from typing import Any
 
 import numpy as np
 
-from .._io import output_dir, writing
+from .._io import writing
 from ..errors import InvalidInput
+from ..outputs import prepare_output_dir
 from ._report import print_report
 
 __all__ = ["plot_limits", "register", "run"]
@@ -64,7 +65,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
 
     if args.grid < 10:
         raise InvalidInput(f"--grid must be ≥ 10 path points, got {args.grid!r}")
-    out = None if args.out is None else output_dir(args.out, "the output directory --out")
+    out = None if args.out is None else prepare_output_dir(args.out)
     params = load().params
     assert params is not None
     source = build_trajectory(args.trajectory)

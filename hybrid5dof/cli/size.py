@@ -11,8 +11,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from .._io import output_dir
 from ..errors import InvalidInput
+from ..outputs import prepare_output_dir
 from ._report import print_report
 
 __all__ = ["register", "run"]
@@ -35,7 +35,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         trajectory, _ = retime_machine(trajectory, params)
     report, loads = size(trajectory, params, dt=args.dt)
     if args.out is not None:
-        out = output_dir(args.out, "the output directory --out")
+        out = prepare_output_dir(args.out)
         png = plot_torque_speed(loads, params, out / "torque_speed.png",
                                 title=f"{trajectory.name}: torque–speed needs against each drive")
         report["files"] = [str(png)]
