@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._checks import as_finite_float, as_vector
+from ._checks import as_finite_float, as_vector, positive_int
 from .errors import InvalidInput
 
 __all__ = ["FRAMES", "ToolWrench"]
@@ -59,11 +59,9 @@ class ToolWrench:
             raise InvalidInput(f"spindle_hz must be ≥ 0 Hz, got {self.spindle_hz!r}")
         if self.spindle_hz > 0.0 and frame != "tool":
             raise InvalidInput("a spindle-periodic load turns about the tool axis: use frame='tool'")
-        if not isinstance(teeth, (int, np.integer)) or teeth < 1:
-            raise InvalidInput(f"teeth must be an integer ≥ 1, got {teeth!r}")
         if not 0.0 <= self.ripple <= 1.0:
             raise InvalidInput(f"ripple must lie in [0, 1], got {self.ripple!r}")
-        self.teeth = int(teeth)
+        self.teeth = positive_int(teeth, "teeth")  # bool refused too
         self._reference = FRAMES[frame]
 
     def wrench(self, t: float) -> Array:
