@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..._checks import as_finite_float
 from ...errors import Hybrid5dofError, InvalidInput, UnreachablePose
 from ...toolpath.motion import Hold, ToolMotion, ToolMotionPath
 from ...trajectory.base import JointSample, TaskSample, Trajectory, _unbatch, as_times
@@ -73,7 +74,7 @@ class ToolPathTrajectory(Trajectory):
         if branch not in (1, -1):
             raise InvalidInput(f"branch must be +1 or -1 (the sign of phi5), got {branch!r}")
         for label, value in (("spin_speed", spin_speed), ("spin_acceleration", spin_acceleration)):
-            if not (math.isfinite(value) and value > 0.0):
+            if not as_finite_float(value, label) > 0.0:  # a string or NaN: InvalidInput naming it
                 raise InvalidInput(f"{label} must be a finite number > 0, got {value!r}")
         self.params = resolve_params(params)
         self.branch, self.spin_speed, self.spin_acceleration = branch, float(spin_speed), float(spin_acceleration)
