@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -50,3 +51,19 @@ def one_joint_robot(rotor_inertia: float) -> hybrid5dof.Robot:
     model.addFrame(pin.Frame("tool", joint, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
     model.armature = np.array([rotor_inertia])
     return hybrid5dof.Robot(model, "tool")
+
+
+#: The ways an output file path can be unwritable (keys of :func:`bad_output_paths`).
+BAD_OUTPUT_CASES = ("missing parent", "parent is a file", "path is a directory")
+
+
+def bad_output_paths(tmp_path: Path, suffix: str) -> dict[str, tuple[Path, str]]:
+    """Per :data:`BAD_OUTPUT_CASES`: an unwritable file path under ``tmp_path`` and the words its error names."""
+    blocker = tmp_path / "a_file"
+    blocker.write_text("in the way")
+    (tmp_path / f"a_dir{suffix}").mkdir()  # a directory with the file's name
+    return {
+        "missing parent": (tmp_path / "missing" / f"out{suffix}", "does not exist"),
+        "parent is a file": (blocker / f"out{suffix}", "is not a directory"),
+        "path is a directory": (tmp_path / f"a_dir{suffix}", "is a directory"),
+    }

@@ -12,6 +12,7 @@ import json
 from pathlib import Path
 
 import pytest
+from helpers import BAD_OUTPUT_CASES, bad_output_paths
 
 from hybrid5dof.cli import main
 
@@ -85,23 +86,12 @@ def test_an_output_file_blocked_inside_the_directory_is_a_clean_error(tmp_path, 
     assert str(tmp_path / name) in line and "is a directory" in line
 
 
-def _bad_files(tmp_path: Path, suffix: str) -> dict[str, tuple[Path, str]]:
-    blocker = tmp_path / "a_file"
-    blocker.write_text("in the way")
-    (tmp_path / f"a_dir{suffix}").mkdir()
-    return {
-        "missing parent": (tmp_path / "missing" / f"x{suffix}", "does not exist"),
-        "under a file": (blocker / f"x{suffix}", "is not a directory"),
-        "a directory": (tmp_path / f"a_dir{suffix}", "is a directory"),
-    }
-
-
-@pytest.mark.parametrize("case", ["missing parent", "under a file", "a directory"])
+@pytest.mark.parametrize("case", BAD_OUTPUT_CASES)
 @pytest.mark.parametrize("command", list(FILE_COMMANDS))
 def test_an_output_file_path_is_checked_before_any_work(tmp_path, capsys, monkeypatch, command, case):
     _forbid_sampling(monkeypatch)
     argv, suffix = FILE_COMMANDS[command]
-    path, reason = _bad_files(tmp_path, suffix)[case]
+    path, reason = bad_output_paths(tmp_path, suffix)[case]
     extra = ["--out", str(tmp_path / "run")] if command == "simulate --html" else []
     assert main([*argv, str(path), *extra]) == 2
     line = _one_line_error(capsys, argv[0])

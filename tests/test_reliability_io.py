@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import BAD_OUTPUT_CASES, bad_output_paths
 
 from hybrid5dof import _io
 from hybrid5dof.errors import Hybrid5dofError, OutputError
@@ -66,22 +67,11 @@ WRITERS = {"History.to_csv": (_csv, ".csv"), "History.to_npz": (_npz, ".npz"), "
            "plot_workspace": (_workspace_plot, ".png"), "_io.write_text": (_text, ".txt")}
 
 
-def _bad_file_paths(tmp_path: Path, suffix: str) -> dict[str, tuple[Path, str]]:
-    blocker = tmp_path / "a_file"
-    blocker.write_text("in the way")
-    (tmp_path / f"a_dir{suffix}").mkdir()  # a directory with the file's name
-    return {
-        "missing parent": (tmp_path / "missing" / f"out{suffix}", "does not exist"),
-        "parent is a file": (blocker / f"out{suffix}", "is not a directory"),
-        "path is a directory": (tmp_path / f"a_dir{suffix}", "is a directory"),
-    }
-
-
-@pytest.mark.parametrize("case", ["missing parent", "parent is a file", "path is a directory"])
+@pytest.mark.parametrize("case", BAD_OUTPUT_CASES)
 @pytest.mark.parametrize("writer", list(WRITERS))
 def test_every_file_writer_raises_output_error_naming_the_path(tmp_path, writer, case):
     function, suffix = WRITERS[writer]
-    path, reason = _bad_file_paths(tmp_path, suffix)[case]
+    path, reason = bad_output_paths(tmp_path, suffix)[case]
     with pytest.raises(OutputError, match=reason) as info:
         function(path)
     assert str(path) in str(info.value)
