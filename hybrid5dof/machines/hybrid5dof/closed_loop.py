@@ -190,6 +190,13 @@ class ClosedLoopRobot:
             lk.check_serial_limits(q[None, :], self.params)
         return q
 
+    def _check_motion(self, q: Any, v: Any, third: Any, name: str, check_limits: bool) -> tuple[Array, Array, Array]:
+        """Serial ``q, v`` and a third (5,) vector (``a`` or efforts) checked, the joint limits too if asked."""
+        q, v, third = fast_triple(q, v, third, _SERIAL_SHAPE, _SERIAL_SHAPE, name)
+        if check_limits:
+            lk.check_serial_limits(q[None, :], self.params)
+        return q, v, third
+
     def closure_residual(self, q_tree: Any) -> ClosureResidual:
         """Distance [m] and angle [rad] between the two marker frames of each leg, shape (2,) each.
 
@@ -271,9 +278,7 @@ class ClosedLoopRobot:
             JointLimitViolation: out of range (unless ``check_limits=False``).
             SingularConfiguration: ``|φ2| ≥ 89.9°`` (also with ``check_limits=False``).
         """
-        q, v, tau = fast_triple(q, v, efforts, _SERIAL_SHAPE, _SERIAL_SHAPE, "efforts")
-        if check_limits:
-            lk.check_serial_limits(q[None, :], self.params)
+        q, v, tau = self._check_motion(q, v, efforts, "efforts", check_limits)
         return self.core.forward_dynamics(q, v, tau)
 
     def tree_inverse_dynamics(self, q: Any, v: Any, a: Any, *, check_limits: bool = True) -> Array:
@@ -298,9 +303,7 @@ class ClosedLoopRobot:
             JointLimitViolation: out of range (unless ``check_limits=False``).
             SingularConfiguration: ``|φ2| ≥ 89.9°`` (also with ``check_limits=False``).
         """
-        q, v, a = fast_triple(q, v, a, _SERIAL_SHAPE, _SERIAL_SHAPE, "a")
-        if check_limits:
-            lk.check_serial_limits(q[None, :], self.params)
+        q, v, a = self._check_motion(q, v, a, "a", check_limits)
         # efforts = Sᵀ τ_tree = Dᵀ (Gᵀ τ_tree), D = blockdiag((∂X/∂φ)⁻¹, I3): virtual work on Gᵀ τ_tree
         view = self.serial_model()
         efforts = view.equivalent_efforts(q, v, a)
