@@ -41,6 +41,16 @@ def _n(value: float) -> str:
     return repr(float(value))
 
 
+def _cylinder_visual(x: str, radius: float, length: float, material: str) -> str:
+    """A cylinder along the link's x axis (URDF cylinders lie along z: turned by π/2 about y), centred at ``x``."""
+    return f"""    <visual>
+      <origin xyz="{x} 0 0" rpy="0 {_n(math.pi / 2)} 0"/>
+      <geometry><cylinder radius="{_n(radius)}" length="{_n(length)}"/></geometry>
+      <material name="{material}"/>
+    </visual>
+"""
+
+
 def _rod_link(name: str, material: str, mass: float, inertia: np.ndarray, length: float, radius: float) -> str:
     half = _n(length / 2.0)
     return f"""  <link name="{name}">
@@ -49,12 +59,7 @@ def _rod_link(name: str, material: str, mass: float, inertia: np.ndarray, length
       <mass value="{_n(mass)}"/>
       <inertia ixx="{_n(inertia[0, 0])}" ixy="0" ixz="0" iyy="{_n(inertia[1, 1])}" iyz="0" izz="{_n(inertia[2, 2])}"/>
     </inertial>
-    <visual>
-      <origin xyz="{half} 0 0" rpy="0 {_n(math.pi / 2)} 0"/>
-      <geometry><cylinder radius="{_n(radius)}" length="{_n(length)}"/></geometry>
-      <material name="{material}"/>
-    </visual>
-  </link>
+{_cylinder_visual(half, radius, length, material)}  </link>
 """
 
 
@@ -100,12 +105,7 @@ def render_urdf(params: FiveBarParams | None = None) -> str:
     inertias = p.link_inertias()
     materials = "".join(f'  <material name="{k}"><color rgba="{v}"/></material>\n' for k, v in _COLOURS.items())
     base = f"""  <link name="base">
-    <visual>
-      <origin xyz="0 0 0" rpy="0 {_n(math.pi / 2)} 0"/>
-      <geometry><cylinder radius="{_n(p.link_radius)}" length="{_n(2.0 * p.base_half_width)}"/></geometry>
-      <material name="base"/>
-    </visual>
-  </link>
+{_cylinder_visual("0", p.link_radius, 2.0 * p.base_half_width, "base")}  </link>
 """
     legs = []
     for leg, x in ((1, -p.base_half_width), (2, p.base_half_width)):
