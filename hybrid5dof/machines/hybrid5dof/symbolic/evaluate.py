@@ -16,8 +16,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...._checks import as_vector
+from ....errors import InvalidInput
+from .._resolve import resolve_params
 from ..compiled.layout import parameter_vector
-from ..params import REFERENCE, Params
+from ..params import Params
 
 __all__ = [
     "closed_loop_coriolis_matrix",
@@ -52,7 +54,7 @@ def _compiled(quantity: str) -> Callable[..., Any]:
 
 
 def _evaluate(quantity: str, q: Any, params: Params | None, v: Any = None, a: Any = None) -> Array:
-    p = parameter_vector(REFERENCE if params is None else params)
+    p = parameter_vector(resolve_params(params))
     zeros = np.zeros(5)
     q = as_vector(q, 5, "q")
     v = zeros if v is None else as_vector(v, 5, "v")
@@ -88,8 +90,6 @@ def forward_kinematics(q: Any, params: Params | None = None) -> Array:
 def jacobian(q: Any, params: Params | None = None, frame: str = "tool") -> Array:
     """Tool Jacobian (6×5, rows [linear; angular]) in tool axes (``"tool"``) or base axes (``"base"``)."""
     if frame not in ("tool", "base"):
-        from ....errors import InvalidInput
-
         raise InvalidInput(f"frame must be 'tool' or 'base', got {frame!r}")
     return _evaluate("J_tool" if frame == "tool" else "J_base", q, params)
 
