@@ -38,30 +38,32 @@ def settle_time_2pct(omega: float = 5.0) -> float:
     return t
 
 
-def joint_pid_saddle(params: Params | None = None, dt: float = 1e-4) -> Any:
-    """The report's joint PID on the whole robot along the saddle: the History (12 s; compiled backend if available)."""
+def _on_the_saddle(controller_name: str, params: Params | None) -> tuple[Any, Any, Any]:
+    """The robot, the saddle for its parameters and the named controller started at the saddle's q(0)."""
     from ....control.registry import build_controller
-    from ....simulation import simulate
     from ..report_paths import saddle
     from ..serial import load
 
     robot = load(resolve_params(params))
     traj = saddle(robot.params)
-    controller: Any = build_controller("joint-pid", robot, np.asarray(traj.joint(0.0).q))
+    return robot, traj, build_controller(controller_name, robot, np.asarray(traj.joint(0.0).q))
+
+
+def joint_pid_saddle(params: Params | None = None, dt: float = 1e-4) -> Any:
+    """The report's joint PID on the whole robot along the saddle: the History (12 s; compiled backend if available)."""
+    from ....simulation import simulate
+    from ..serial import load
+
+    robot, traj, controller = _on_the_saddle("joint-pid", params)
     plant = load(controller.plant_params(robot.params))  # the motor rotors belong to the plant
     return simulate(robot, traj, controller, dt, plant=plant, backend="auto")
 
 
 def computed_torque_offset(offset: Any = FIG19_OFFSET, params: Params | None = None, dt: float = 1e-3) -> Any:
     """Computed torque (Kp = 25, Kd = 10) on the saddle started at ``q_ref(0) + offset``; the History."""
-    from ....control.registry import build_controller
     from ....simulation import simulate
-    from ..report_paths import saddle
-    from ..serial import load
 
-    robot = load(resolve_params(params))
-    traj = saddle(robot.params)
-    controller = build_controller("computed-torque", robot, np.asarray(traj.joint(0.0).q))
+    robot, traj, controller = _on_the_saddle("computed-torque", params)
     return simulate(robot, traj, controller, dt, initial_offset=offset, backend="auto")
 
 
