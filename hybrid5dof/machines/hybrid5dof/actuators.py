@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 
 from ...drives.drive import DriveBank
 from .drive_params import ACTUATOR_NAMES
-from .parallel import check_singularity
+from .parallel import check_singularity, screw_forces
 from .params import Params
 
 __all__ = ["UTILISATION_KINDS", "ActuatorLoads", "HybridActuators", "actuator_loads", "drive_loop",
@@ -112,8 +112,8 @@ class HybridActuators:
 
     def actuator_efforts(self, q: Array, tau: Array) -> Array:
         """``w = D⁻ᵀ τ`` (5,): ``F1,2 = τ1/2 ∓ τ2 cos²φ2/L3``, ``w3..5 = τ3..5``."""
-        g = math.cos(float(q[1])) ** 2 / self.L3
-        return np.array([0.5 * tau[0] - g * tau[1], 0.5 * tau[0] + g * tau[1], tau[2], tau[3], tau[4]])
+        f1, f2 = screw_forces(float(q[1]), float(tau[0]), float(tau[1]), self.L3)
+        return np.array([f1, f2, tau[2], tau[3], tau[4]])
 
     def holding_efforts(self, q: Array) -> Array:
         """Actuator efforts (5,) [N, N, N, N·m, N·m] holding the machine still at ``q`` (gravity, closed loop)."""
