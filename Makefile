@@ -36,8 +36,9 @@ system-deps:
 demo: $(CORE_STAMP)
 	$(VENV)/bin/hybrid5dof demo --out out/demo
 
+# the derandomised hypothesis profile, as on CI: a failure reproduces (HYPOTHESIS_PROFILE=default explores)
 test: $(DEV_STAMP) system-deps
-	$(PY) -m pytest -q -p no:cacheprovider
+	HYPOTHESIS_PROFILE=$${HYPOTHESIS_PROFILE:-ci} $(PY) -m pytest -q -p no:cacheprovider
 
 lint: $(DEV_STAMP)
 	$(VENV)/bin/ruff check hybrid5dof tests examples benchmarks

@@ -226,3 +226,19 @@ def test_random_programs_are_reproduced_by_the_fk(robot, points, branch):
     for i in np.flatnonzero(np.abs(np.diff(q, axis=0)).max(axis=1) > 0.05)[:3]:
         fine = traj.joint(np.linspace(t[i], t[i + 1], 1001)).q
         assert np.abs(np.diff(fine, axis=0)).max() < 0.05 * np.abs(q[i + 1] - q[i]).max() + 1e-9
+
+
+@pytest.mark.xfail(strict=True, reason="known bug: an axis path that misses the pole by ≈ 3e-4 rad flips φ4 by "
+                   "≈ π between 2 ms samples (the branch walk takes the small φ5 jump of a crossing instead of the "
+                   "fast, continuous φ4 swing of a near miss); found by hypothesis, not fixed yet")
+def test_a_near_miss_of_the_pole_stays_continuous(robot):
+    lines = ["MULTAX/ON", "FEDRAT/6000,MMPM"]
+    for tilt, azimuth in ((1.0, 2.625), (0.015625, -0.5)):
+        ijk = (math.sin(tilt) * math.cos(azimuth), math.sin(tilt) * math.sin(azimuth), math.cos(tilt))
+        lines.append(f"GOTO/0.000000,0.000000,0.000000,{ijk[0]:.12f},{ijk[1]:.12f},{ijk[2]:.12f}")
+    traj = ToolPathTrajectory(parse_apt("\n".join(lines)).timed(PartFrame(ORIGIN)), branch=1)
+    t = traj.times(2e-3)
+    q = traj.joint(t).q
+    for i in np.flatnonzero(np.abs(np.diff(q, axis=0)).max(axis=1) > 0.05)[:3]:
+        fine = traj.joint(np.linspace(t[i], t[i + 1], 1001)).q
+        assert np.abs(np.diff(fine, axis=0)).max() < 0.05 * np.abs(q[i + 1] - q[i]).max() + 1e-9
