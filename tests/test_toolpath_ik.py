@@ -54,6 +54,24 @@ def _angle(a, b):
     return 2.0 * np.arcsin(np.clip(0.5 * np.linalg.norm(a - b, axis=1), 0.0, 1.0))
 
 
+def _assert_no_jump(traj, dt=2e-3):
+    """No jump in q: each large step between ``dt`` samples shrinks when its interval is bisected.
+
+    A fast but continuous swing (φ4 near the pole) gives a small step after 30 bisections (the half
+    with the larger step is kept each time); a jump stays the same size however fine the sampling.
+    """
+    t = traj.times(dt)
+    q = traj.joint(t).q
+    for i in np.flatnonzero(np.abs(np.diff(q, axis=0)).max(axis=1) > 0.05)[:4]:
+        a, b = t[i], t[i + 1]
+        first = np.abs(q[i + 1] - q[i]).max()
+        for _ in range(30):
+            qa, qm, qb = traj.joint(np.array([a, 0.5 * (a + b), b])).q
+            a, b = (a, 0.5 * (a + b)) if np.abs(qm - qa).max() >= np.abs(qb - qm).max() else (0.5 * (a + b), b)
+        step = np.abs(np.diff(traj.joint(np.array([a, b])).q, axis=0)).max()
+        assert step < 0.1 * first, f"q jumps by {step:.3g} near t = {a:.9g} s"
+
+
 def test_fk_reproduces_every_programmed_point_and_axis(robot, program_trajectory):
     path, traj = program_trajectory
     ends = [p.end for p in traj.motion.pieces if p.kind != "dwell"]
@@ -111,12 +129,15 @@ def test_continuous_and_rates_match_differences(program_trajectory):
     np.testing.assert_allclose((forward.qd - backward.qd) / (2 * h), sample.qdd[1:-1], atol=1e-4 * rate.max())
 
 
-def _great_circle_program(miss: float) -> str:
-    """A pure reorientation (tip still) whose axis great circle passes ``miss`` rad from the pole."""
+def _great_circle_program(miss: float, before: float = 0.3, after: float = 0.3) -> str:
+    """A pure reorientation (tip still) whose axis great circle passes ``miss`` rad from the pole.
+
+    The axis turns from ``before`` rad ahead of the closest point to ``after`` rad past it.
+    """
     u = np.array([0.0, math.sin(miss), -math.cos(miss)])  # closest point to the pole (0, 0, -1)
     n = np.array([0.0, math.cos(miss), math.sin(miss)])
     w = np.cross(n, u)
-    a0, a1 = math.cos(0.3) * u - math.sin(0.3) * w, math.cos(0.3) * u + math.sin(0.3) * w
+    a0, a1 = math.cos(before) * u - math.sin(before) * w, math.cos(after) * u + math.sin(after) * w
     ijk0, ijk1 = (", ".join(f"{v:.12f}" for v in -a) for a in (a0, a1))
     return f"MULTAX/ON\nFEDRAT/1000\nGOTO/0,0,0,{ijk0}\nGOTO/0,0,0,{ijk1}\n"
 
@@ -219,26 +240,29 @@ def test_random_programs_are_reproduced_by_the_fk(robot, points, branch):
     tip, axis = _fk(robot, traj.joint(times).q)
     np.testing.assert_allclose(tip, path.points + ORIGIN, atol=1e-9, rtol=0)
     assert _angle(axis, path.axes).max() <= 1e-9
-    # continuous: a large step between 2 ms samples (a fast φ4 swing near the pole) splits into
-    # small ones when resampled 1000 times finer; a jump would stay one step
-    t = traj.times(2e-3)
-    q = traj.joint(t).q
-    for i in np.flatnonzero(np.abs(np.diff(q, axis=0)).max(axis=1) > 0.05)[:3]:
-        fine = traj.joint(np.linspace(t[i], t[i + 1], 1001)).q
-        assert np.abs(np.diff(fine, axis=0)).max() < 0.05 * np.abs(q[i + 1] - q[i]).max() + 1e-9
+    _assert_no_jump(traj)
 
 
-@pytest.mark.xfail(strict=True, reason="known bug: an axis path that misses the pole by ≈ 3e-4 rad flips φ4 by "
-                   "≈ π between 2 ms samples (the branch walk takes the small φ5 jump of a crossing instead of the "
-                   "fast, continuous φ4 swing of a near miss); found by hypothesis, not fixed yet")
+# found by hypothesis: the walk once took the small φ5 jump of a crossing here, flipping φ4 by ≈ π
 def test_a_near_miss_of_the_pole_stays_continuous(robot):
     lines = ["MULTAX/ON", "FEDRAT/6000,MMPM"]
     for tilt, azimuth in ((1.0, 2.625), (0.015625, -0.5)):
         ijk = (math.sin(tilt) * math.cos(azimuth), math.sin(tilt) * math.sin(azimuth), math.cos(tilt))
         lines.append(f"GOTO/0.000000,0.000000,0.000000,{ijk[0]:.12f},{ijk[1]:.12f},{ijk[2]:.12f}")
     traj = ToolPathTrajectory(parse_apt("\n".join(lines)).timed(PartFrame(ORIGIN)), branch=1)
-    t = traj.times(2e-3)
-    q = traj.joint(t).q
-    for i in np.flatnonzero(np.abs(np.diff(q, axis=0)).max(axis=1) > 0.05)[:3]:
-        fine = traj.joint(np.linspace(t[i], t[i + 1], 1001)).q
-        assert np.abs(np.diff(fine, axis=0)).max() < 0.05 * np.abs(q[i + 1] - q[i]).max() + 1e-9
+    q = traj.joint(traj.times(2e-3)).q
+    assert np.abs(np.diff(q[:, 3])).max() > 1.0  # the fast φ4 swing of the near miss is there ...
+    assert np.all(q[:, 4] > 0.0)  # ... and φ5 keeps its sign: the pole is not crossed
+    _assert_no_jump(traj)
+
+
+@settings(max_examples=20)
+@given(st.floats(-9.0, -1.0), st.sampled_from([1.0, -1.0]), st.floats(0.02, 1.0), st.floats(0.02, 1.0),
+       st.sampled_from([1, -1]))
+def test_near_misses_keep_the_branch_and_stay_continuous(robot, exponent, side, before, after, branch):
+    """A great circle passing 1e-9 … 0.1 rad from the pole: φ5 never changes sign, q never jumps."""
+    program = _great_circle_program(side * 10.0**exponent, before, after)
+    traj = ToolPathTrajectory(parse_apt(program).timed(PartFrame(ORIGIN)), branch=branch)
+    phi5 = traj.joint(traj.times(1e-3)).q[:, 4]
+    assert np.all(phi5 * branch > 0.0)
+    _assert_no_jump(traj)

@@ -6,8 +6,10 @@ grid of the piece's parameter u, refined until neighbouring samples differ by le
 of 2π) nearest its predecessor, so the motion never flips branch. At the pole (axis vertical,
 φ5 = 0) ψ is undetermined:
 
-* crossing the pole while moving, the nearest branch is the one whose φ5 changes sign: the
-  crossing is carried by φ5 and ψ stays continuous;
+* crossing the pole while moving, the grid is refined until a sample lands on the pole; there the
+  nearest branch is the one whose φ5 changes sign: the crossing is carried by φ5 and ψ stays
+  continuous. Off the pole the branch never changes, so a near miss keeps it and swings ψ fast but
+  continuously (the feasibility check reports that φ4 speed);
 * sitting at the pole, ψ keeps its value;
 * leaving the pole from rest, ψ must equal the departure direction's limit s·π/2 − atan2(d_y, d_x)
   (d: the axis' initial direction of motion, s = sign φ5); when that differs from the value held,
@@ -86,24 +88,32 @@ def departure_limit(direction: Array, sign: float) -> float:
 
 
 def _walk(axis: Array, psi_prev: float, phi5_prev: float) -> tuple[Array, Array]:
-    """Continuous (ψ, φ5) along the samples, from the predecessor values; ψ is NaN at the pole."""
+    """Continuous (ψ, φ5) along the samples, from the predecessor values; ψ is NaN at the pole.
+
+    The sign of φ5 (the branch) changes only through a sample at the pole: between two samples off
+    it, φ5 is continuous and never zero, so a near miss keeps its branch (its fast ψ swing is then
+    resolved by the caller's refinement), and a true crossing is refined until a sample lands on
+    the pole, after which the nearest branch (the one carrying the crossing on φ5) is taken.
+    """
     at_pole = angle_from_pole(axis) < POLE
-    branches = [branch_angles(axis, s) for s in (1.0, -1.0)]
+    branches = {s: branch_angles(axis, s) for s in (1.0, -1.0)}
+    wrapped = float(unwrap_near(phi5_prev, 0.0))
+    free, sign = abs(wrapped) < 2.0 * POLE, math.copysign(1.0, wrapped)
     psi, phi5 = np.empty(len(axis)), np.empty(len(axis))
     for i in range(len(axis)):
         if at_pole[i]:
             psi[i], phi5[i] = np.nan, float(unwrap_near(0.0, phi5_prev))
-            phi5_prev = phi5[i]
+            phi5_prev, free = phi5[i], True
             continue
         best = None
-        for candidate_psi, candidate_phi5 in branches:
-            c_psi = float(unwrap_near(candidate_psi[i], psi_prev))
-            c_phi5 = float(unwrap_near(candidate_phi5[i], phi5_prev))
+        for s in (1.0, -1.0) if free else (sign,):
+            c_psi = float(unwrap_near(branches[s][0][i], psi_prev))
+            c_phi5 = float(unwrap_near(branches[s][1][i], phi5_prev))
             cost = abs(c_psi - psi_prev) + abs(c_phi5 - phi5_prev)
             if best is None or cost < best[0]:
-                best = (cost, c_psi, c_phi5)
+                best = (cost, c_psi, c_phi5, s)
         assert best is not None
-        psi[i], phi5[i] = best[1], best[2]
+        psi[i], phi5[i], sign, free = best[1], best[2], best[3], False
         psi_prev, phi5_prev = psi[i], phi5[i]
     return psi, phi5
 
