@@ -126,6 +126,13 @@ def test_arc_tip_stays_on_the_circle_and_centripetal_limit_holds():
 def test_motion_limits_and_part_frame_are_checked():
     with pytest.raises(InvalidInput, match="rapid_speed"):
         MotionLimits(rapid_speed=-1.0)
+    for bad in ("0.3", True, 0.3j, [0.3, 0.3], math.nan, math.inf):  # a numeric string was once kept as given
+        with pytest.raises(InvalidInput, match=r"MotionLimits\.jerk"):
+            MotionLimits(jerk=bad)
+    with pytest.raises(InvalidInput, match=r"max_feed must be a number > 0 \(inf: no cap\), got 0"):
+        MotionLimits(max_feed=0)
+    limits = MotionLimits(jerk=np.float32(20.0), acceleration=1, max_feed=math.inf)
+    assert type(limits.jerk) is float and type(limits.acceleration) is float and limits.jerk == 20.0
     with pytest.raises(InvalidInput, match="rotation"):
         PartFrame(np.zeros(3), np.diag([1.0, 1.0, -1.0]))
     yaw = PartFrame(np.array([1.0, 0, 0]), np.array([[0.0, -1, 0], [1, 0, 0], [0, 0, 1]]))

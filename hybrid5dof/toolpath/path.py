@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import as_finite_float, as_matrix, as_vector
+from .._checks import as_finite_float, as_float_array, as_matrix, as_vector
 from ..errors import InvalidInput
 from .geometry import ArcMove, LinearMove
 from .motion import Piece, ToolMotionPath
@@ -81,9 +81,12 @@ class MotionLimits:
     def __post_init__(self) -> None:
         for name in ("rapid_speed", "acceleration", "jerk", "angular_speed", "angular_acceleration",
                      "angular_jerk", "max_feed"):
-            value = float(getattr(self, name))
-            if math.isnan(value) or value <= 0.0 or (math.isinf(value) and name != "max_feed"):
-                raise InvalidInput(f"MotionLimits.{name} must be a finite number > 0, got {value!r}")
+            given = getattr(self, name)
+            value = as_float_array(given, f"MotionLimits.{name}")  # strings, bools, complex: refused
+            if value.shape != () or math.isnan(value) or value <= 0.0 or (math.isinf(value) and name != "max_feed"):
+                valid = "a number > 0 (inf: no cap)" if name == "max_feed" else "a finite number > 0"
+                raise InvalidInput(f"MotionLimits.{name} must be {valid}, got {given!r}")
+            object.__setattr__(self, name, float(value))  # kept as a Python float, whatever was given
 
 
 def _move_law(move: Move, limits: MotionLimits) -> SCurve:
