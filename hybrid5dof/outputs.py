@@ -9,6 +9,7 @@ imports another command.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +19,9 @@ from .errors import InvalidInput
 __all__ = ["export_html", "prepare_output_dir", "write_outputs"]
 
 
-def write_outputs(history: Any, out: Path, *, html: str | Path | None = None, limits: Any = None) -> dict[str, Any]:
+def write_outputs(history: Any, out: Path, *, html: str | Path | None = None, limits: Any = None,
+                  extra: dict[str, Any] | None = None, notes: Sequence[str] = (),
+                  html_writer: Callable[[Any, Path], Path] | None = None) -> dict[str, Any]:
     """Write ``history.csv``, ``history.npz``, the PNGs, ``summary.json`` and ``summary.txt`` into ``out``.
 
     Args:
@@ -27,6 +30,9 @@ def write_outputs(history: Any, out: Path, *, html: str | Path | None = None, li
         html: also write a standalone animation to this file (its directory must exist).
         limits: ``(q_lower, q_upper)`` (SI) to draw on ``joints.png``; the limits of the robot the
             History ran on (``history.robot``) when ``None``.
+        extra: entries a command adds to the summary (written in ``summary.json`` with the rest).
+        notes: lines a command adds after the History's text in ``summary.txt``.
+        html_writer: ``(history, path) -> path`` writing the ``html`` page (the plain animation by default).
 
     Returns:
         The summary dict with an added ``files`` entry (paths as strings).
@@ -44,11 +50,12 @@ def write_outputs(history: Any, out: Path, *, html: str | Path | None = None, li
     files = [history.to_csv(out / "history.csv"), history.to_npz(out / "history.npz")]
     files += plots.save_all(history, out, limits=limits)
     if html is not None:
-        files.append(export_html(history, Path(html)))
+        files.append((html_writer or export_html)(history, Path(html)))
     summary = history.summary()
+    summary.update(extra or {})
     summary["files"] = [str(f) for f in files] + [str(out / "summary.json"), str(out / "summary.txt")]
     write_text(out / "summary.json", json.dumps(summary, indent=2, default=str), "the summary")
-    write_text(out / "summary.txt", history.summary_text() + "\n", "the summary")
+    write_text(out / "summary.txt", "".join(line + "\n" for line in [history.summary_text(), *notes]), "the summary")
     return summary
 
 

@@ -50,6 +50,7 @@ def test_actuator_pid_reports_the_drives_and_keeps_every_command_within_its_limi
                  "--out", str(out), "--no-progress"])
     assert code == 0
     printed = json.loads(capsys.readouterr().out)
+    assert json.loads((out / "summary.json").read_text()) == printed  # the file once lacked "actuators"
     motors = printed["actuators"]
     assert [m["name"] for m in motors] == MOTORS
     for m in motors:

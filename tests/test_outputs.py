@@ -28,3 +28,22 @@ def test_write_outputs_of_a_plain_robot_run(tmp_path):
     back = History.from_npz(tmp_path / "run" / "history.npz")
     np.testing.assert_array_equal(back.q, history.q)
     np.testing.assert_allclose(back.tool_pose, history.tool_pose)
+
+
+def test_a_command_adds_its_entries_and_notes_to_the_one_summary(tmp_path):
+    disc = one_joint_robot(1e-3)
+    history = simulate(disc, trajectory.quintic([0.0], [1.0], 0.2), control.ComputedTorque(disc), 1e-3)
+    pages = []
+
+    def page(h, path):
+        pages.append(h)
+        path.write_text("<html></html>")
+        return path
+
+    summary = write_outputs(history, tmp_path, html=tmp_path / "view.html", extra={"program": {"moves": 3}},
+                            notes=["tool axis error RMS / max: 0 / 0 mrad"], html_writer=page)
+    assert pages == [history] and str(tmp_path / "view.html") in summary["files"]
+    assert json.loads((tmp_path / "summary.json").read_text()) == summary
+    assert summary["program"] == {"moves": 3} and summary["rms_error"] == history.summary()["rms_error"]
+    text = (tmp_path / "summary.txt").read_text()
+    assert text == history.summary_text() + "\ntool axis error RMS / max: 0 / 0 mrad\n"

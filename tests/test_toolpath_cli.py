@@ -33,6 +33,7 @@ def test_toolpath_command_writes_outputs_and_json(tmp_path, capsys):
     summary = json.loads(capsys.readouterr().out)
     for name in ("history.csv", "history.npz", "joints.png", "summary.json", "summary.txt"):
         assert (out / name).stat().st_size > 0, name
+    assert json.loads((out / "summary.json").read_text()) == summary
     assert "q_ref_phi4" in (out / "history.csv").read_text().splitlines()[0]
     assert summary["program"]["moves"] == 1
     assert summary["program"]["part_origin_m"] == pytest.approx([0.0, -1.4, -1.6], abs=1e-15)

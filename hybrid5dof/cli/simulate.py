@@ -175,12 +175,12 @@ def _run(args: argparse.Namespace) -> int:
         write_outputs(partial, Path(args.out))
         raise SimulationDiverged(f"{exc}. Its first {partial.n_steps + 1} samples (t = 0 to "
                                  f"{partial.t[-1]:.6g} s) are written to {args.out}/") from exc
+    # the drives' peaks, limits and saturated time, one entry per motor
+    extra = {"actuators": history.metadata["actuators"]} if "actuators" in history.metadata else None
     try:
-        summary = write_outputs(history, Path(args.out), html=args.html)
+        summary = write_outputs(history, Path(args.out), html=args.html, extra=extra)
     except OSError as exc:  # a file where a directory should be, no permission, disk full...
         raise InvalidInput(f"cannot write the outputs (--out {args.out!r}, --html {args.html!r}): {exc}") from exc
-    if "actuators" in history.metadata:  # the drives' peaks, limits and saturated time, one entry per motor
-        summary["actuators"] = history.metadata["actuators"]
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
     else:

@@ -17,12 +17,13 @@ import argparse
 import json
 import math
 import sys
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .._io import output_file, write_text
+from .._io import output_file
 from ..errors import InvalidInput
 
 __all__ = ["build_run", "register", "triple"]
@@ -141,16 +142,14 @@ def _run(args: argparse.Namespace) -> int:
         print(run["feasibility"].summary())
         print(run["pole"].message())
     history = _simulate(run, args, progress=not args.no_progress and not args.json)
-    summary = write_outputs(history, out)
     extra, lines = _summary(run, history, args)
-    summary.update(extra)
+    writer = None
     if args.html is not None:
         from ..viz.toolpath import export_toolpath_html
 
-        summary["files"].append(str(export_toolpath_html(history, args.html, run["trajectory"])))
-    write_text(out / "summary.json", json.dumps(summary, indent=2, default=str), "the summary")
+        writer = partial(export_toolpath_html, trajectory=run["trajectory"])
+    summary = write_outputs(history, out, html=args.html, extra=extra, notes=lines, html_writer=writer)
     text = history.summary_text() + "\n" + "\n".join(lines) + "\n"
-    write_text(out / "summary.txt", text, "the summary")
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
     else:
