@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -67,3 +68,22 @@ def bad_output_paths(tmp_path: Path, suffix: str) -> dict[str, tuple[Path, str]]
         "parent is a file": (blocker / f"out{suffix}", "is not a directory"),
         "path is a directory": (tmp_path / f"a_dir{suffix}", "is a directory"),
     }
+
+
+def assert_no_jump(traj: Any, dt: float = 2e-3) -> None:
+    """No jump in q: each large step between ``dt`` samples shrinks when its interval is bisected.
+
+    A fast but continuous swing (φ4 near the pole) gives a small step after 30 bisections (the half
+    with the larger step is kept each time); a jump stays the same size however fine the sampling.
+    """
+    t = traj.times(dt)
+    q = traj.joint(t).q
+    for i in np.flatnonzero(np.abs(np.diff(q, axis=0)).max(axis=1) > 0.05)[:4]:
+        a, b = t[i], t[i + 1]
+        first = np.abs(q[i + 1] - q[i]).max()
+        for _ in range(30):
+            qa, qm, qb = traj.joint(np.array([a, 0.5 * (a + b), b])).q
+            a, b = (a, 0.5 * (a + b)) if np.abs(qm - qa).max() >= np.abs(qb - qm).max() else (0.5 * (a + b), b)
+        step = np.abs(np.diff(traj.joint(np.array([a, b])).q, axis=0)).max()
+        assert step < 0.1 * first, f"q jumps by {step:.3g} near t = {a:.9g} s"
+

@@ -16,6 +16,7 @@ from hybrid5dof.machines.hybrid5dof.paths5x import dome_raster, saddle_normal
 from hybrid5dof.machines.hybrid5dof.toolpath_check import pole_report
 from hybrid5dof.machines.hybrid5dof.toolpath_ik import ToolPathTrajectory
 from hybrid5dof.toolpath import MotionLimits, PartFrame, ProgramError, parse_apt
+from tests.helpers import assert_no_jump
 
 ORIGIN = np.array([0.0, -1.4, -1.6])
 # tilts from the pole, crosses it while moving, leaves it in another direction (a φ4-only turn), ...
@@ -52,24 +53,6 @@ def _fk(robot, q):
 
 def _angle(a, b):
     return 2.0 * np.arcsin(np.clip(0.5 * np.linalg.norm(a - b, axis=1), 0.0, 1.0))
-
-
-def _assert_no_jump(traj, dt=2e-3):
-    """No jump in q: each large step between ``dt`` samples shrinks when its interval is bisected.
-
-    A fast but continuous swing (φ4 near the pole) gives a small step after 30 bisections (the half
-    with the larger step is kept each time); a jump stays the same size however fine the sampling.
-    """
-    t = traj.times(dt)
-    q = traj.joint(t).q
-    for i in np.flatnonzero(np.abs(np.diff(q, axis=0)).max(axis=1) > 0.05)[:4]:
-        a, b = t[i], t[i + 1]
-        first = np.abs(q[i + 1] - q[i]).max()
-        for _ in range(30):
-            qa, qm, qb = traj.joint(np.array([a, 0.5 * (a + b), b])).q
-            a, b = (a, 0.5 * (a + b)) if np.abs(qm - qa).max() >= np.abs(qb - qm).max() else (0.5 * (a + b), b)
-        step = np.abs(np.diff(traj.joint(np.array([a, b])).q, axis=0)).max()
-        assert step < 0.1 * first, f"q jumps by {step:.3g} near t = {a:.9g} s"
 
 
 def test_fk_reproduces_every_programmed_point_and_axis(robot, program_trajectory):
@@ -240,7 +223,7 @@ def test_random_programs_are_reproduced_by_the_fk(robot, points, branch):
     tip, axis = _fk(robot, traj.joint(times).q)
     np.testing.assert_allclose(tip, path.points + ORIGIN, atol=1e-9, rtol=0)
     assert _angle(axis, path.axes).max() <= 1e-9
-    _assert_no_jump(traj)
+    assert_no_jump(traj)
 
 
 # found by hypothesis: the walk once took the small φ5 jump of a crossing here, flipping φ4 by ≈ π
@@ -253,7 +236,7 @@ def test_a_near_miss_of_the_pole_stays_continuous(robot):
     q = traj.joint(traj.times(2e-3)).q
     assert np.abs(np.diff(q[:, 3])).max() > 1.0  # the fast φ4 swing of the near miss is there ...
     assert np.all(q[:, 4] > 0.0)  # ... and φ5 keeps its sign: the pole is not crossed
-    _assert_no_jump(traj)
+    assert_no_jump(traj)
 
 
 @settings(max_examples=20)
@@ -265,4 +248,4 @@ def test_near_misses_keep_the_branch_and_stay_continuous(robot, exponent, side, 
     traj = ToolPathTrajectory(parse_apt(program).timed(PartFrame(ORIGIN)), branch=branch)
     phi5 = traj.joint(traj.times(1e-3)).q[:, 4]
     assert np.all(phi5 * branch > 0.0)
-    _assert_no_jump(traj)
+    assert_no_jump(traj)

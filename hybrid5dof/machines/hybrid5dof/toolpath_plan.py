@@ -8,8 +8,10 @@ of 2π) nearest its predecessor, so the motion never flips branch. At the pole (
 
 * crossing the pole while moving, the grid is refined until a sample lands on the pole; there the
   nearest branch is the one whose φ5 changes sign: the crossing is carried by φ5 and ψ stays
-  continuous. Off the pole the branch never changes, so a near miss keeps it and swings ψ fast but
-  continuously (the feasibility check reports that φ4 speed);
+  continuous (where the grid's spacing reaches the rounding of u before a sample lands within
+  :data:`POLE`, the sample after the unresolved jump may change branch too). Off the pole the branch
+  never changes, so a near miss keeps it and swings ψ fast but continuously (the feasibility check
+  reports that φ4 speed);
 * sitting at the pole, ψ keeps its value;
 * leaving the pole from rest, ψ must equal the departure direction's limit s·π/2 − atan2(d_y, d_x)
   (d: the axis' initial direction of motion, s = sign φ5); when that differs from the value held,
@@ -87,15 +89,19 @@ def departure_limit(direction: Array, sign: float) -> float:
     return sign * 0.5 * math.pi - math.atan2(float(direction[1]), float(direction[0]))
 
 
-def _walk(axis: Array, psi_prev: float, phi5_prev: float) -> tuple[Array, Array]:
+def _walk(axis: Array, psi_prev: float, phi5_prev: float,
+          crossing: NDArray[np.bool_] | None = None) -> tuple[Array, Array]:
     """Continuous (ψ, φ5) along the samples, from the predecessor values; ψ is NaN at the pole.
 
     The sign of φ5 (the branch) changes only through a sample at the pole: between two samples off
     it, φ5 is continuous and never zero, so a near miss keeps its branch (its fast ψ swing is then
     resolved by the caller's refinement), and a true crossing is refined until a sample lands on
     the pole, after which the nearest branch (the one carrying the crossing on φ5) is taken.
+    ``crossing`` (bool, per sample) marks samples that follow a crossing the grid cannot resolve
+    (its spacing reached the rounding of u): they may take either branch too.
     """
     at_pole = angle_from_pole(axis) < POLE
+    may_switch = np.zeros(len(axis), dtype=bool) if crossing is None else crossing
     branches = {s: branch_angles(axis, s) for s in (1.0, -1.0)}
     wrapped = float(unwrap_near(phi5_prev, 0.0))
     free, sign = abs(wrapped) < 2.0 * POLE, math.copysign(1.0, wrapped)
@@ -106,7 +112,7 @@ def _walk(axis: Array, psi_prev: float, phi5_prev: float) -> tuple[Array, Array]
             phi5_prev, free = phi5[i], True
             continue
         best = None
-        for s in (1.0, -1.0) if free else (sign,):
+        for s in (1.0, -1.0) if free or may_switch[i] else (sign,):
             c_psi = float(unwrap_near(branches[s][0][i], psi_prev))
             c_phi5 = float(unwrap_near(branches[s][1][i], phi5_prev))
             cost = abs(c_psi - psi_prev) + abs(c_phi5 - phi5_prev)
@@ -147,15 +153,21 @@ def plan_piece(piece: Piece, psi_prev: float, phi5_prev: float, samples: int = 3
         return PiecePlan("hold", psi_prev, psi_prev, phi5_prev, phi5_prev)
     u0, u1 = _parameter_range(piece)
     u = np.linspace(u0, u1, samples)
+    crossed: list[float] = []  # u of the samples after a crossing too close to resolve
     for _ in range(_MAX_ROUNDS):
         axis, _ = _axes(piece, u)
-        psi, phi5 = _walk(axis, psi_prev, phi5_prev)
+        after_crossing = np.isin(u, crossed)
+        psi, phi5 = _walk(axis, psi_prev, phi5_prev, after_crossing)
         if np.all(np.isnan(psi)):
             return PiecePlan("hold", psi_prev, psi_prev, phi5[0], phi5[-1])
         filled = psi.copy()
         _fill_pole(piece, u, filled, phi5, psi_prev)
         jumps = (np.abs(np.diff(filled)) > MAX_STEP) | (np.abs(np.diff(phi5)) > MAX_STEP)
         spacing = np.diff(u) > 1e-13 * (1.0 + np.abs(u[1:]))
+        stuck = jumps & ~spacing & ~after_crossing[1:]
+        if np.any(stuck):  # only the pole makes ψ jump: it is crossed within the rounding of u
+            crossed += u[1:][stuck].tolist()
+            continue
         split = jumps & spacing
         if not np.any(split):
             return PiecePlan("path", float(filled[0]), float(filled[-1]), float(phi5[0]), float(phi5[-1]),
