@@ -22,7 +22,7 @@ from ._checks import as_finite_float
 from ._memory import check_memory
 from .control.base import Controller
 from .divergence import first_invalid_row, prefill, region_error, with_partial_history
-from .errors import InvalidInput, SimulationDiverged
+from .errors import InvalidInput, SimulationDiverged, SingularConfiguration
 from .history import History
 from .integrators import INTEGRATORS, Recorder, integrate
 from .run_history import build_history, build_plant, check_window
@@ -256,6 +256,12 @@ def simulate(
         invalid = first_invalid_row(robot, record, threshold)
         with_partial_history(exc, n_steps + 1 if invalid is None else invalid[0], partial, record)
         raise
+    except SingularConfiguration as exc:  # a plant's dynamics refused the state (a closed loop at its singularity)
+        reached = first_invalid_row(robot, record, threshold)
+        row = n_steps if reached is None else reached[0]
+        error = region_error(row, f"the plant's dynamics refused the state: {exc}", t, integrator)
+        with_partial_history(error, row, partial, record)
+        raise error from exc
     finally:
         if bar is not None:
             bar.close()

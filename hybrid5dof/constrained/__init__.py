@@ -6,6 +6,8 @@
 * :class:`ClosureMap`, :class:`JacobianClosureMap` — independent coordinates (tree configuration,
   velocity map ``G``, ``Ġ q̇``, the machine's singularity rule);
 * :class:`ClosedLoopMachine` — forward and inverse dynamics, M, h, g in the independent coordinates;
+* :class:`MachineRobot` (``machine.as_robot()``) — the machine as a robot for ``simulate`` and the
+  controllers; :class:`TreeIntegration` — its tree under constrained dynamics (``closed_loop=True``);
 * :func:`solver_settings` — the checked solver settings every closed-loop loader takes.
 """
 
@@ -24,6 +26,7 @@ from .closures import (
 )
 from .machine import ClosedLoopMachine
 from .regularisation import massless_joints, regularisation
+from .robot_view import MachineRobot, TreeIntegration
 from .settings import SolverSettings, solver_settings
 from .tree import ConstrainedTree, build_constrained_tree
 
@@ -34,7 +37,9 @@ __all__ = [
     "ConstrainedTree",
     "JacobianClosureMap",
     "LoopClosure",
+    "MachineRobot",
     "SolverSettings",
+    "TreeIntegration",
     "build_constrained_tree",
     "build_constraints",
     "closure_drift",

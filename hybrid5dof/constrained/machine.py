@@ -45,6 +45,7 @@ class ClosedLoopMachine:
         friction: joint friction over the independent coordinates (none when ``None``).
         hooks: the machine's :class:`hybrid5dof.machine.MachineHooks` (``None``: none).
         params: the machine's parameter set (kept as :attr:`params`; the core never reads it).
+        tool_frame: the tree frame carrying the tool, for :meth:`as_robot` (``None``: no robot view).
 
     Attributes:
         nq, nv: number of independent coordinates. B: actuation matrix (nv_tree×n_actuated).
@@ -56,7 +57,7 @@ class ClosedLoopMachine:
 
     def __init__(
         self, tree: ConstrainedTree, closure_map: ClosureMap, actuated: tuple[int, ...], *, name: str,
-        friction: JointFriction | None = None, hooks: Any = None, params: Any = None,
+        friction: JointFriction | None = None, hooks: Any = None, params: Any = None, tool_frame: str | None = None,
     ) -> None:
         if len(actuated) != closure_map.n:
             raise ModelError(f"{name}: {len(actuated)} actuated joints for {closure_map.n} independent coordinates; "
@@ -67,6 +68,8 @@ class ClosedLoopMachine:
         self.name = name
         self.machine = hooks
         self.params = params
+        self.tool_frame = tool_frame
+        self._robot: Any = None
         self.nq = self.nv = closure_map.n
         self.model, self.data = tree.model, tree.data
         self.B = np.zeros((tree.model.nv, len(actuated)))
@@ -82,6 +85,23 @@ class ClosedLoopMachine:
     def joint_names(self) -> list[str]:
         """Names of the independent coordinates (a list, like :attr:`hybrid5dof.Robot.joint_names`)."""
         return list(self.closure_map.names)
+
+    def as_robot(self) -> Any:
+        """This machine as a robot in its independent coordinates, for ``simulate`` and the controllers.
+
+        A :class:`~hybrid5dof.constrained.robot_view.MachineRobot`, built once; e.g.
+        ``simulate(bar.as_robot(), trajectory, ComputedTorque(bar.as_robot()), 1e-3)``.
+
+        Raises:
+            ModelError: the machine names no tool frame, or its coordinates are not tree joints.
+        """
+        if self._robot is None:
+            if self.tool_frame is None:
+                raise ModelError(f"{self.name}: no tool_frame was given to the machine, so it has no robot view")
+            from .robot_view import MachineRobot  # the view imports this module
+
+            self._robot = MachineRobot(self, self.tool_frame)
+        return self._robot
 
     @property
     def tree(self) -> ConstrainedTree:

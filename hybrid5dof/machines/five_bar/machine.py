@@ -12,9 +12,9 @@ from numpy.typing import NDArray
 
 from ...constrained import ClosedLoopMachine, build_constrained_tree, solver_settings
 from ...errors import InvalidInput, SingularConfiguration
-from ...machine import MachineHooks
+from ...machine import Display, MachineHooks
 from .closure import CLOSURE, FiveBarClosureMap
-from .description import build_tree
+from .description import TIP_FRAMES, build_tree, viewer_robot
 from .params import REFERENCE, FiveBarParams
 
 __all__ = ["FiveBarHooks", "load_five_bar"]
@@ -23,12 +23,24 @@ Array = NDArray[np.float64]
 
 
 class FiveBarHooks(MachineHooks):
-    """What the five-bar adds to the generic layers: its name and its valid region."""
+    """What the five-bar adds to the generic layers: its name, its valid region and its drawing."""
 
     name = "five_bar"
 
     def __init__(self, closure_map: FiveBarClosureMap) -> None:
         self._map = closure_map
+
+    def display(self) -> Display:
+        """The tree with its visual geometry, drawn at the loop-closed configuration of θ."""
+        drawn = viewer_robot(self._map.params)
+        return Display(drawn.model, drawn.visual_model, self._configuration)
+
+    def _configuration(self, q: Array) -> Array:
+        try:
+            self._map.check_singular(np.asarray(q, dtype=float))
+        except SingularConfiguration as exc:
+            raise InvalidInput(f"cannot draw the five-bar at θ = {np.asarray(q).tolist()}: {exc}") from exc
+        return self._map.tree_configuration(np.asarray(q, dtype=float))
 
     def leaves_valid_region(self, q: Array) -> str | None:
         """The singularity rule's message if θ = ``q`` (2,) is refused, else ``None``."""
@@ -69,5 +81,6 @@ def load_five_bar(
         model, (CLOSURE,), actuated, **settings._asdict(),
         probe=closure_map.tree_configuration(np.radians([120.0, 60.0])), name="five-bar",
     )
-    return ClosedLoopMachine(tree, closure_map, actuated, name="five_bar", hooks=FiveBarHooks(closure_map), params=p)
+    return ClosedLoopMachine(tree, closure_map, actuated, name="five_bar", hooks=FiveBarHooks(closure_map), params=p,
+                             tool_frame=TIP_FRAMES[0])
 
