@@ -126,6 +126,34 @@ def test_gcode_every_word_in_si():
     del inch
 
 
+def _rotation(axis: int, angle: float) -> np.ndarray:
+    """Right-handed rotation by ``angle`` about base axis ``axis`` (0: X, 1: Y, 2: Z), written out."""
+    c, s = math.cos(angle), math.sin(angle)
+    return {0: np.array([[1, 0, 0], [0, c, -s], [0, s, c]]), 1: np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
+            2: np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
+
+
+@pytest.mark.parametrize(("program", "normal", "start", "turn", "rise"), [
+    # G18 (ZX, normal +Y): G3 turns counter-clockwise seen from +Y, a right-handed turn about +Y:
+    # from (10, 0, 0) about the origin a quarter turn ends at (0, 0, −10)
+    ("G1 X10 F100\nG18 G3 X0 Z-10 I-10 K0\n", 1, [10, 0, 0], math.pi / 2, 0.0),
+    ("G1 X10 F100\nG18\nG3 X0 Z-10 R10\n", 1, [10, 0, 0], math.pi / 2, 0.0),  # modal plane, R format
+    # G19 (YZ, normal +X): G2 clockwise seen from +X: from (0, 10, 0) a quarter turn ends at (0, 0, −10)
+    ("G1 Y10 F100\nG19 G2 Y0 Z-10 J-10\n", 0, [0, 10, 0], -math.pi / 2, 0.0),
+    # a G18 helix: a full counter-clockwise turn about +Y rising 2 mm along Y
+    ("G1 X10 F100\nG18 G3 X10 Y2 Z0 I-10 K0\n", 1, [10, 0, 0], 2 * math.pi, 2.0),
+    ("G1 X10 F100\nG17 G3 X0 Y10 I-10 J0\n", 2, [10, 0, 0], math.pi / 2, 0.0),  # G17 for comparison
+])
+def test_gcode_arcs_in_every_plane_follow_the_right_hand_rule(program, normal, start, turn, rise):
+    arc = parse_gcode(program).moves[-1]
+    assert isinstance(arc, ArcMove) and arc.sweep == pytest.approx(turn, abs=1e-12)
+    u = np.linspace(0.0, 1.0, 9)
+    lift = np.zeros(3)
+    lift[normal] = rise
+    expected = np.array([_rotation(normal, k * turn) @ np.array(start, dtype=float) + k * lift for k in u]) * 1e-3
+    np.testing.assert_allclose(arc.at(u).p, expected, atol=1e-15)
+
+
 def test_gcode_modal_lines_without_a_g_word():
     # ISO 6983: a feed alone and coordinates alone keep the modal motion (gcodeparser alone drops both)
     path = parse_gcode("G1 X1 F100\nF250\nY2\nG91\nX1 Y1\n")
@@ -147,7 +175,11 @@ def test_gcode_fixed_tool_axis_and_reader(tmp_path):
 @pytest.mark.parametrize(("program", "line", "words"), [
     ("G1 X1\n", 1, "no F word"),
     ("X1 Y2\n", 1, "without a motion mode"),
-    ("G1 X1 F100\nG18\n", 2, "only G17"),
+    ("G1 X1 F100\nG2 X1 Y0 I0 J1 K1\n", 2, "K is not an arc word in the G17 plane"),
+    ("G1 X1 F100\nG18\nG2 X1 Z2 I0 J1\n", 3, "J is not an arc word in the G18 plane .its words are K and I"),
+    ("G1 X1 F100\nG19 G3 Y1 Z1\n", 2, "needs the centre .J, K in G19"),
+    ("G1 X1 F100\nG19 G3 Y1 Z1 R1 K1\n", 2, "either R or J/K"),
+    ("G1 X1 F100 K2\n", 1, "belong to arcs"),
     ("G1 X1 F100\nG1 A30\n", 2, "unsupported word A30"),
     ("G1 X1 F100 (open comment\n", 1, "not closed"),
     ("G1 X1 F100 X2\n", 1, "twice"),

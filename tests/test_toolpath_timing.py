@@ -104,16 +104,22 @@ def test_tool_axis_is_slerped_on_the_great_circle():
     assert turn.max() <= MotionLimits().angular_speed * (1 + 1e-6)
 
 
-def test_arc_tip_stays_on_the_circle_and_centripetal_limit_holds():
-    path = parse_gcode("G1 X10 F6000\nG3 X10 Y0 I-10 J0\n")  # a full circle of radius 10 mm at 100 mm/s
+@pytest.mark.parametrize(("program", "plane", "normal"), [
+    ("G1 X10 F6000\nG3 X10 Y0 I-10 J0\n", [0, 1], 2),  # a full circle of radius 10 mm at 100 mm/s, G17
+    ("G1 X10 F6000\nG18 G2 X10 Z0 I-10 K0\n", [2, 0], 1),  # the same in the ZX plane
+    ("G1 Y10 F6000\nG19 G3 Y10 Z0 J-10 K0\n", [1, 2], 0),  # and in YZ
+])
+def test_arc_tip_stays_on_the_circle_and_centripetal_limit_holds(program, plane, normal):
+    path = parse_gcode(program)
     limits = MotionLimits(acceleration=0.5)
     motion = path.timed(None, limits)
     piece = motion.pieces[1]
     t = np.linspace(piece.start, piece.end, 4001)
     sample = motion.motion(t)
-    radius = np.linalg.norm(sample.p[:, :2], axis=1)
+    radius = np.linalg.norm(sample.p[:, plane], axis=1)
     np.testing.assert_allclose(radius, 0.010, atol=1e-16 * 100)
-    np.testing.assert_allclose(sample.p[:, 2], 0.0, atol=0.0)
+    np.testing.assert_allclose(sample.p[:, normal], 0.0, atol=0.0)
+    assert np.ptp(sample.p[:, plane[0]]) == pytest.approx(0.020, abs=1e-7)  # the whole circle is swept
     speed = np.linalg.norm(sample.v, axis=1)
     assert speed.max() <= math.sqrt(0.5 * 0.010) * (1 + 1e-9)  # v²/r ≤ a, below the 0.1 m/s feed
     # the velocity is the derivative of the position (central differences)

@@ -2,10 +2,12 @@
 
 Supported (anything else is an error naming the line; nothing is skipped silently):
 
-* motion G0 (rapid), G1 (feed), G2/G3 (clockwise/counter-clockwise arcs seen from +Z, centre by
-  I, J — always incremental from the start point — or radius R, negative for more than 180°; a
-  Z change makes a helix); modal, so a line of coordinates alone repeats the last motion;
-* G17 (the XY plane; G18/G19 are refused), G20/G21 (inch/mm), G90/G91 (absolute/incremental);
+* motion G0 (rapid), G1 (feed), G2/G3 (clockwise/counter-clockwise arcs seen from the positive end
+  of the plane's normal, centre by the plane's two words of I, J, K — always incremental from the
+  start point — or radius R, negative for more than 180°; a move along the normal makes a helix);
+  modal, so a line of coordinates alone repeats the last motion;
+* the arc plane G17 (XY, words I J, normal +Z), G18 (ZX, words K I, normal +Y), G19 (YZ, words J K,
+  normal +X), modal; G20/G21 (inch/mm), G90/G91 (absolute/incremental);
 * F feed [unit/min], modal; N sequence numbers, an O program number, ``%`` tape marks;
 * comments in parentheses or after ``;``;
 * words without effect on the path, kept in ``ToolPath.notes``: S, T, M3/M4/M5 (spindle),
@@ -44,6 +46,9 @@ _G_GROUPS = {0: "motion", 1: "motion", 2: "motion", 3: "motion", 17: "plane", 18
 _M_NOTES = {3: "spindle on clockwise", 4: "spindle on counter-clockwise", 5: "spindle stop", 6: "tool change",
             8: "coolant on", 9: "coolant off", 2: "program end", 30: "program end"}
 _VALUE_WORDS = set("XYZIJKRFSTN")
+_OFFSET_WORDS = ("I", "J", "K")  # the centre offset along X, Y, Z
+#: Arc plane: (first axis, second axis, normal) as indices of X, Y, Z; (first, second, normal) is right-handed.
+PLANES = {17: (0, 1, 2), 18: (2, 0, 1), 19: (1, 2, 0)}
 #: An arc's end may lie off its start radius by this much [m] or this fraction of the radius.
 ARC_RADIUS_TOLERANCE = (5e-6, 1e-3)
 
@@ -104,6 +109,7 @@ class _GcodeState:
         self.units = "mm"
         self.absolute = True
         self.motion: int | None = None
+        self.plane = 17
         self.feed: float | None = None
         self.position = np.zeros(3)  # [m]: the unit may change between lines
         self.ended = 0
@@ -122,7 +128,7 @@ def _line_words(words: list[tuple[str, float]], error: Any) -> tuple[dict[str, i
     for letter, value in words:
         if letter == "G":
             if value != int(value) or int(value) not in _G_GROUPS:
-                raise error(f"unsupported G{value:g}; supported: G0 G1 G2 G3 G17 G20 G21 G90 G91")
+                raise error(f"unsupported G{value:g}; supported: G0 G1 G2 G3 G17 G18 G19 G20 G21 G90 G91")
             group = _G_GROUPS[int(value)]
             if group in groups:
                 raise error(f"two {group} words on one line (G{groups[group]} and G{int(value)})")
@@ -153,52 +159,59 @@ def _target(state: _GcodeState, values: dict[str, float]) -> Array:
 
 def _arc(state: _GcodeState, motion: int, target: Array, values: dict[str, float], error: Any, line: int) -> ArcMove:
     start, scale = state.position, state.scale()
-    if "K" in values:
-        raise error("K is not an arc word in the XY plane (G17)")
-    chord = target[:2] - start[:2]
+    first, second, normal = PLANES[state.plane]
+    words = (_OFFSET_WORDS[first], _OFFSET_WORDS[second])
+    if _OFFSET_WORDS[normal] in values:
+        raise error(f"{_OFFSET_WORDS[normal]} is not an arc word in the G{state.plane} plane "
+                    f"(its words are {words[0]} and {words[1]})")
+    plane = [first, second]
+    chord = target[plane] - start[plane]
     if "R" in values:
-        if "I" in values or "J" in values:
-            raise error("an arc takes either R or I/J, not both")
+        if words[0] in values or words[1] in values:
+            raise error(f"an arc takes either R or {words[0]}/{words[1]}, not both")
         radius_word = values["R"] * scale
         d = float(np.linalg.norm(chord))
         if d == 0.0:
-            raise error("an R-format arc cannot be a full circle (use I/J)")
+            raise error(f"an R-format arc cannot be a full circle (use {words[0]}/{words[1]})")
         if d > 2.0 * abs(radius_word) * (1.0 + 1e-9):
             raise error(f"R = {values['R']:g} is too small for the chord {d / scale:g} (needs |R| ≥ "
                         f"{d / (2 * scale):g}, units of the program)")
         h = math.sqrt(max(0.0, radius_word**2 - 0.25 * d * d))
         left = np.array([-chord[1], chord[0]]) / d
         side = (1.0 if motion == 3 else -1.0) * (1.0 if radius_word > 0 else -1.0)
-        centre = start[:2] + 0.5 * chord + side * h * left
+        centre = start[plane] + 0.5 * chord + side * h * left
     else:
-        if "I" not in values and "J" not in values:
-            raise error(f"G{motion} needs the centre (I, J) or a radius R")
-        centre = start[:2] + np.array([values.get("I", 0.0), values.get("J", 0.0)]) * scale
-    r0 = float(np.linalg.norm(start[:2] - centre))
-    r1 = float(np.linalg.norm(target[:2] - centre))
+        if words[0] not in values and words[1] not in values:
+            raise error(f"G{motion} needs the centre ({words[0]}, {words[1]} in G{state.plane}) or a radius R")
+        centre = start[plane] + np.array([values.get(words[0], 0.0), values.get(words[1], 0.0)]) * scale
+    r0 = float(np.linalg.norm(start[plane] - centre))
+    r1 = float(np.linalg.norm(target[plane] - centre))
     tolerance = max(ARC_RADIUS_TOLERANCE[0], ARC_RADIUS_TOLERANCE[1] * r0)
     if r0 == 0.0 or abs(r1 - r0) > tolerance:
         raise error(f"arc end is {r1 / scale:g} from the centre but the start {r0 / scale:g} (units of the "
                     f"program): they must agree within {tolerance / scale:g}")
-    a0 = math.atan2(start[1] - centre[1], start[0] - centre[0])
-    a1 = math.atan2(target[1] - centre[1], target[0] - centre[0])
+    a0 = math.atan2(start[second] - centre[1], start[first] - centre[0])
+    a1 = math.atan2(target[second] - centre[1], target[first] - centre[0])
     full = bool(np.allclose(chord, 0.0, atol=1e-15))
     if motion == 3:
         sweep = 2.0 * math.pi if full else (a1 - a0) % (2.0 * math.pi)
     else:
         sweep = -2.0 * math.pi if full else -((a0 - a1) % (2.0 * math.pi))
     assert state.feed is not None
-    return ArcMove(centre=np.array([centre[0], centre[1], start[2]]), normal=np.array([0.0, 0.0, 1.0]),
-                   e1=np.array([1.0, 0.0, 0.0]), radius=r0, start_angle=a0, sweep=sweep,
-                   rise=target[2] - start[2], axis=state.axis, feed=state.feed, line=line, radius_change=r1 - r0)
+    basis = np.eye(3)
+    centre_3d = start.copy()
+    centre_3d[plane] = centre
+    return ArcMove(centre=centre_3d, normal=basis[normal], e1=basis[first], radius=r0, start_angle=a0, sweep=sweep,
+                   rise=target[normal] - start[normal], axis=state.axis, feed=state.feed, line=line,
+                   radius_change=r1 - r0)
 
 
 def _line(state: _GcodeState, words: list[tuple[str, float]], line: int, error: Any) -> None:
     groups, values, m_words = _line_words(words, error)
     if state.ended:
         raise error(f"words after the program end (M2/M30 on line {state.ended})")
-    if groups.get("plane", 17) != 17:
-        raise error(f"G{groups['plane']} selects another plane; only G17 (XY) is supported")
+    if "plane" in groups:
+        state.plane = groups["plane"]
     if "units" in groups:
         state.units = "inch" if groups["units"] == 20 else "mm"
     if "distance" in groups:
@@ -216,15 +229,15 @@ def _line(state: _GcodeState, words: list[tuple[str, float]], line: int, error: 
             state.ended = line
     if "motion" in groups:
         state.motion = groups["motion"]
-    moving = any(a in values for a in _AXES) or any(a in values for a in "IJR")
+    moving = any(a in values for a in _AXES) or any(a in values for a in "IJKR")
     if not moving:
         return
     if state.motion is None:
         raise error("coordinates without a motion mode: program G0, G1, G2 or G3 first")
     if state.motion != 0 and state.feed is None:
         raise error(f"G{state.motion} cuts at the feed but no F word was programmed before it")
-    if state.motion in (0, 1) and any(a in values for a in "IJR"):
-        raise error(f"I, J, R belong to arcs, not to G{state.motion}")
+    if state.motion in (0, 1) and any(a in values for a in "IJKR"):
+        raise error(f"I, J, K, R belong to arcs, not to G{state.motion}")
     target = _target(state, values)
     if state.motion in (0, 1):
         move: LinearMove | ArcMove = LinearMove(state.position, target, state.axis, state.axis,
