@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from .errors import InvalidParameters
 
-__all__ = ["check_inertia", "massless_joints", "pseudo_inertia"]
+__all__ = ["check_inertia", "check_model_inertias", "massless_joints", "pseudo_inertia"]
 
 
 def pseudo_inertia(mass: float, com: NDArray[np.float64], inertia_com: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -86,6 +86,18 @@ def check_inertia(name: str, mass: float, com: Any, inertia_com: Any, *, allow_m
     eig = np.linalg.eigvalsh(pseudo_inertia(mass, com_a, inertia))
     if eig[0] < -1e-9 * max(float(eig[-1]), 1.0):
         raise InvalidParameters(f"{name}: pseudo-inertia is not positive semi-definite (eigenvalues {eig.tolist()})")
+
+
+def check_model_inertias(model: pin.Model) -> None:
+    """Raise :class:`InvalidParameters` naming the joint if a body's inertia is not physical.
+
+    Pinocchio never validates inertias; a negative mass or an indefinite tensor gives an
+    indefinite mass matrix and garbage accelerations, a NaN mass NaN everywhere.
+    """
+    for joint_id in range(1, model.njoints):
+        inertia = model.inertias[joint_id]
+        name = f"body of joint {model.names[joint_id]!r}"
+        check_inertia(name, float(inertia.mass), np.array(inertia.lever), np.array(inertia.inertia))
 
 
 def massless_joints(model: pin.Model) -> list[tuple[str, list[str]]]:

@@ -13,24 +13,12 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from .errors import InvalidParameters
-from .inertia import check_inertia
+from .inertia import check_model_inertias
 from .robot import Robot
 
 __all__ = ["check_mass_matrix", "check_model_inertias", "singular_pivot", "spread_configurations"]
 
 Array = NDArray[np.float64]
-
-
-def check_model_inertias(model: pin.Model) -> None:
-    """Raise :class:`InvalidParameters` naming the joint if a body's inertia is not physical.
-
-    Pinocchio never validates inertias; a negative mass or an indefinite tensor gives an
-    indefinite mass matrix and garbage accelerations.
-    """
-    for joint_id in range(1, model.njoints):
-        inertia = model.inertias[joint_id]
-        name = f"body of joint {model.names[joint_id]!r}"
-        check_inertia(name, float(inertia.mass), np.array(inertia.lever), np.array(inertia.inertia))
 
 
 def spread_configurations(lower: Array, upper: Array) -> list[Array]:

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from ._checks import check_finite_output, fast_pair, fast_triple, fast_vector
 from .errors import InvalidInput, ModelError
 from .friction import JointFriction
+from .inertia import check_model_inertias
 
 __all__ = ["REFERENCE_FRAMES", "Robot", "prismatic_joints"]
 
@@ -68,6 +69,8 @@ class Robot:
 
     Raises:
         ModelError: ``model`` is not a Pinocchio model, or the tool frame does not exist in it.
+        InvalidParameters: a body's inertia is not physical (negative or NaN mass, an indefinite
+            tensor, …); Pinocchio itself never checks them.
     """
 
     def __init__(
@@ -90,6 +93,7 @@ class Robot:
         if tool_frame_id is None:
             frames = sorted({f.name for f in model.frames})
             raise ModelError(f"tool frame {tool_frame!r} is not in the model; frames are {frames}")
+        check_model_inertias(model)
         self.model = model
         self.data = model.createData()
         self.tool_frame = tool_frame

@@ -32,7 +32,7 @@ def choose_backend(backend: str, robot: Any, plant: Any, controller: Any, *, clo
         return None, "pinocchio (requested)"
     compiled = hooks_of(robot).compiled_backend()
     if compiled is None:
-        reason = f"the robot {getattr(robot, 'name', '')!r} has no compiled backend (only the toolkit's machines do)"
+        reason = f"the robot {getattr(robot, 'name', '')!r} has no compiled backend (its machine hooks offer none)"
     else:
         reason = compiled.why_not(robot, plant, controller, closed_loop=closed_loop, disturbance=disturbance)
     if reason is None:

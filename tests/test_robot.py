@@ -75,3 +75,19 @@ def test_generic_robot_wrapper():
         Robot(model, "nope")
     with pytest.raises(ModelError, match="model must be a pinocchio.Model, got NoneType"):
         Robot(None, "tool")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("mass", "inertia", "words"), [
+    (-1.0, np.eye(3) * 0.1, "mass must be ≥ 0 kg, got -1.0"),
+    (float("nan"), np.eye(3) * 0.1, "must be finite"),
+    (1.0, np.diag([0.1, 0.1, 0.5]), "triangle inequality"),
+])
+def test_robot_refuses_a_model_with_an_unphysical_body(robot, mass, inertia, words):
+    """Pinocchio takes any inertia (a negative mass corrupts every algorithm silently); Robot does not."""
+    model = robot.model.copy()
+    model.inertias[3] = pin.Inertia(mass if np.isfinite(mass) else 1.0, np.zeros(3), inertia)
+    if not np.isfinite(mass):
+        model.inertias[3].mass = mass
+    with pytest.raises(hybrid5dof.InvalidParameters, match=words) as caught:
+        Robot(model, "tool")
+    assert "phi3" in str(caught.value)  # the body is named by its joint

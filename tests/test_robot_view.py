@@ -12,6 +12,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from hypothesis import given, settings
 
@@ -133,6 +134,19 @@ def test_a_reference_through_the_singularity_is_refused(view):
     partial = caught.value.history
     assert partial is not None and 10 < partial.t.size < 500 and np.all(np.isfinite(partial.q))
     assert isinstance(caught.value.__cause__, hybrid5dof.SingularConfiguration)
+
+
+def test_what_the_view_cannot_be_is_refused_clearly(view):
+    move = trajectory.quintic(START, GOAL, 0.6)
+    with pytest.raises(hybrid5dof.InvalidInput, match="no compiled backend"):
+        simulate(view, move, control.ComputedTorque(view), 1e-3, backend="compiled")
+    with pytest.raises(hybrid5dof.InvalidInput, match="adds motor rotors to a hybrid5dof.Robot's model"):
+        simulate(view, move, control.IndependentJointPID(view), 1e-4)
+    with pytest.raises(hybrid5dof.InvalidParameters, match="must be finite"):  # the joints-only model has no dynamics
+        hybrid5dof.Robot(view.model, "p_1")
+    assert np.all(np.isnan(pin.rnea(view.model, view.model.createData(), START, np.zeros(2), np.zeros(2))))
+    auto = simulate(view, move, control.ComputedTorque(view), 1e-3, backend="auto")
+    assert "no compiled backend" in auto.metadata["backend"]
 
 
 def test_no_view_without_a_tool_frame_or_tree_joints(bar):

@@ -16,12 +16,14 @@ joints (e.g. the five-bar's θ1, θ2), :class:`MachineRobot` offers that surface
   ``C = Gᵀ (C_tree G + M_tree Ġ(q̇))`` (Ṁ − 2C skew).
 
 ``model`` is a Pinocchio model of the independent joints alone (the other joints locked), for joint
-types, names and limits only; the tool pose is the tree's, through the machine's hooks or the
+types, names and limits only (its masses are NaN, so a Pinocchio algorithm run on it by mistake
+gives NaN, and ``Robot(view.model, …)`` is refused); the tool pose is the tree's, through the machine's hooks or the
 tree's forward kinematics at ``tool_frame``.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -137,6 +139,10 @@ class MachineRobot:
         kept = {tree.getJointId(name) for name in names}
         locked = [j for j in range(1, tree.njoints) if j not in kept]
         self.model = pin.buildReducedModel(tree, locked, pin.neutral(tree))  # lock values: frames only, unused
+        for j in range(self.model.njoints):  # its dynamics are not the machine's: NaN if ever run, refused by Robot
+            body = pin.Inertia.Zero()
+            body.mass = math.nan
+            self.model.inertias[j] = body
         order = [self.model.getJointId(name) for name in names]
         if order != list(range(1, len(names) + 1)):
             raise ModelError(f"{machine.name}: the independent coordinates {names} are not in tree order")

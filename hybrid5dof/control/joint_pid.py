@@ -155,6 +155,10 @@ class IndependentJointPID(Controller):
         from ..robot import Robot
 
         armature, viscous, missing = self._has_rotors(robot)
+        if not isinstance(robot, Robot):  # the rotors go into a Pinocchio model of the robot's own dynamics
+            raise InvalidInput(f"the {self.name} adds motor rotors to a hybrid5dof.Robot's model; "
+                               f"{type(robot).__name__} {getattr(robot, 'name', '')!r} is not one (a closed-loop "
+                               "machine's robot view has no such model): use another controller")
         if not np.any(missing):
             return robot
         model = robot.model.copy()
