@@ -1,9 +1,10 @@
 """``hybrid5dof toolpath``: run a CAM program (APT CL data or G-code) on the hybrid machine.
 
 Parses the program, places it with ``--part-origin`` (in the program's units), solves the 5-axis
-inverse kinematics along it, reports feasibility (joint ranges, speeds against their ratings, φ4
-near the pole), simulates it under a controller (optionally with a cutting force at the tool) and
-writes the outputs of ``simulate`` plus the tool-axis error, and an animation with the tool axis.
+inverse kinematics along it (``--pole-tolerance``: axes passing near vertical are led through it),
+reports feasibility (joint ranges, speeds against their ratings, φ4 near the pole), simulates it
+under a controller (optionally with a cutting force at the tool) and writes the outputs of
+``simulate`` plus the tool-axis error, and an animation with the tool axis.
 
 Example::
 
@@ -61,9 +62,11 @@ def build_run(args: argparse.Namespace) -> dict[str, Any]:
     from ..control.registry import build_controller
     from ..feasibility import check
     from ..machines.hybrid5dof.serial import load
+    from ..machines.hybrid5dof.tool_axis import POLE_AXIS
     from ..machines.hybrid5dof.toolpath_check import pole_report
     from ..machines.hybrid5dof.toolpath_ik import ToolPathTrajectory
-    from ..toolpath import APT_SUFFIXES, UNIT_LENGTHS, MotionLimits, PartFrame, parse_gcode, read_apt
+    from ..toolpath import APT_SUFFIXES, UNIT_LENGTHS, MotionLimits, PartFrame, parse_gcode, read_apt, snap_to_direction
+    from ..toolpath.snap import MAX_TOLERANCE
 
     file = Path(args.file)
     if not file.is_file():
@@ -79,6 +82,13 @@ def build_run(args: argparse.Namespace) -> dict[str, Any]:
     yaw = math.radians(args.part_yaw)
     rotation = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0], [0, 0, 1.0]])
     frame = PartFrame(np.array(triple(args.part_origin, "--part-origin")) * scale, rotation)
+    snapped = None
+    if args.pole_tolerance:
+        if not (math.isfinite(args.pole_tolerance) and 0.0 < args.pole_tolerance <= math.degrees(MAX_TOLERANCE)):
+            raise InvalidInput(f"--pole-tolerance must lie in [0, {math.degrees(MAX_TOLERANCE):.3g}] degrees, "
+                               f"got {args.pole_tolerance!r}")
+        snapped = snap_to_direction(program, frame.rotation.T @ POLE_AXIS, math.radians(args.pole_tolerance))
+        program = snapped.path
     limits = MotionLimits(**({} if args.rapid_speed is None else {"rapid_speed": args.rapid_speed * scale / 60.0}))
     robot = load()
     trajectory = ToolPathTrajectory(program.timed(frame, limits), robot.params)
@@ -87,7 +97,7 @@ def build_run(args: argparse.Namespace) -> dict[str, Any]:
     dt = _step(args.dt, controller)
     report = check(robot, trajectory, dt=max(dt, 1e-3))
     return {"program": program, "frame": frame, "robot": robot, "trajectory": trajectory, "controller": controller,
-            "dt": dt, "feasibility": report, "pole": pole_report(trajectory, max(dt, 1e-3))}
+            "dt": dt, "feasibility": report, "pole": pole_report(trajectory, max(dt, 1e-3)), "snapped": snapped}
 
 
 def _simulate(run: dict[str, Any], args: argparse.Namespace, progress: bool) -> Any:
@@ -121,6 +131,9 @@ def _summary(run: dict[str, Any], history: Any, args: argparse.Namespace) -> tup
         "feasibility": run["feasibility"].to_dict(),
         "pole": run["pole"].to_dict(),
         "cutting_load": None if run.get("load") is None else run["load"].describe(),
+        "pole_tolerance": None if run.get("snapped") is None else {
+            "tolerance_deg": args.pole_tolerance, "axes_led_onto_the_pole": run["snapped"].snapped,
+            "moves_split": run["snapped"].splits, "largest_axis_change_rad": run["snapped"].largest_change},
     }
     lines = [f"program {program.name!r} ({args.file}): {len(program.moves)} moves, units {program.units}, "
              f"part origin {np.round(frame.origin, 6).tolist()} m, {run['trajectory'].duration:.4g} s",
@@ -128,6 +141,8 @@ def _summary(run: dict[str, Any], history: Any, args: argparse.Namespace) -> tup
              f"{extra['max_tool_axis_error_rad'] * 1e3:.4g} mrad", run["pole"].message()]
     if run.get("load") is not None:
         lines.append(f"cutting load {run['load'].describe()}")
+    if run.get("snapped") is not None:
+        lines.append(program.notes[-1])  # what the pole tolerance changed
     return extra, lines
 
 
@@ -173,6 +188,8 @@ def register(subparsers: Any) -> None:
                         help="G-code only: the fixed tool axis, APT convention (tip towards spindle), default 0,0,1")
     parser.add_argument("--rapid-speed", type=float, default=None, metavar="F",
                         help="speed of RAPID/G0 moves in program units per minute (default 15000 mm/min)")
+    parser.add_argument("--pole-tolerance", type=float, default=0.0, metavar="DEG",
+                        help="lead tool axes passing within DEG of vertical through it (default 0: exact program)")
     parser.add_argument("--controller", choices=controller_names(), default="computed-torque")
     parser.add_argument("--kp", type=float, default=None, help="position gain (see hybrid5dof simulate --help)")
     parser.add_argument("--kd", type=float, default=None, help="velocity gain")

@@ -5,6 +5,8 @@
   into a :class:`ToolMotionPath` (tip and axis with exact time derivatives at any t).
 * Readers: :func:`read_apt` / :func:`parse_apt` (APT CL data, ISO 4343 style) and
   :func:`read_gcode` / :func:`parse_gcode` (ISO 6983, 3-axis); :func:`read_program` picks by suffix.
+* :func:`snap_to_direction`: a pole tolerance (axes passing near a machine's singular direction are
+  led through it).
 
 A machine turns a tool motion into joints (for the hybrid robot:
 ``hybrid5dof.machines.hybrid5dof.toolpath_ik.ToolPathTrajectory``).
@@ -22,6 +24,7 @@ from .metrics import tool_axis_error
 from .motion import Hold, Piece, ToolMotion, ToolMotionPath, identity_law
 from .path import MotionLimits, PartFrame, ToolPath
 from .scurve import SCurve
+from .snap import Snapped, snap_to_direction
 
 __all__ = [
     "APT_SUFFIXES",
@@ -35,6 +38,7 @@ __all__ = [
     "Piece",
     "ProgramError",
     "SCurve",
+    "Snapped",
     "ToolMotion",
     "ToolMotionPath",
     "ToolPath",
@@ -44,6 +48,7 @@ __all__ = [
     "read_apt",
     "read_gcode",
     "read_program",
+    "snap_to_direction",
     "tool_axis_error",
 ]
 

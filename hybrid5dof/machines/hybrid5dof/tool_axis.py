@@ -19,11 +19,14 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["angle_from_pole", "axis_from_angles", "axis_jacobian", "axis_rates", "branch_angles"]
+__all__ = ["POLE_AXIS", "angle_from_pole", "axis_from_angles", "axis_jacobian", "axis_rates", "branch_angles"]
 
 Array = NDArray[np.float64]
 
 _R = math.sqrt(0.5)
+#: The pole: the tool axis (base frame) along φ4's axis, where ψ is undetermined.
+POLE_AXIS = np.array([0.0, 0.0, -1.0])
+POLE_AXIS.flags.writeable = False
 
 
 def axis_from_angles(psi: Array, phi5: Array) -> Array:
