@@ -17,8 +17,8 @@ joints (e.g. the five-bar's θ1, θ2), :class:`MachineRobot` offers that surface
 
 ``model`` is a Pinocchio model of the independent joints alone (the other joints locked), for joint
 types, names and limits only (its masses are NaN, so a Pinocchio algorithm run on it by mistake
-gives NaN, and ``Robot(view.model, …)`` is refused); the tool pose is the tree's, through the machine's hooks or the
-tree's forward kinematics at ``tool_frame``.
+gives NaN, and ``Robot(view.model, …)`` is refused); the tool pose is the tree's, through the
+machine's hooks or the tree's forward kinematics at ``tool_frame``.
 """
 
 from __future__ import annotations
