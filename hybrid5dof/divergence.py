@@ -31,6 +31,9 @@ __all__ = ["first_invalid_row", "prefill", "region_error", "with_partial_history
 Array = NDArray[np.float64]
 
 
+_PROMISE = "SimulationDiverged.history holds"
+
+
 def prefill(record: Any) -> None:
     """Set every recorder row to NaN, so that rows the integration never reached are recognisable."""
     for name in ("q", "v", "qdd", "tau"):
@@ -78,7 +81,7 @@ def region_error(row: int, reason: str, t: Array, method: str) -> SimulationDive
     return SimulationDiverged(
         f"simulation diverged at t = {float(t[row]):.6g} s (sample {row}): {reason}; with integrator={method!r}, "
         "reduce dt or lower the gains (a plant far from the controller's model can also leave the region); "
-        f"SimulationDiverged.history holds the run up to t = {float(t[max(row - 1, 0)]):.6g} s"
+        f"{_PROMISE} the run up to t = {float(t[max(row - 1, 0)]):.6g} s"
     )
 
 
@@ -91,11 +94,13 @@ def with_partial_history(exc: SimulationDiverged, rows: int, build: Callable[[An
         build: ``build(truncated_record, rows) -> History`` (the run's own History builder).
         record: the full recorder.
     """
-    if rows < 1:
-        exc.history = None
-        return
-    part = SimpleNamespace(q=record.q[:rows], v=record.v[:rows], qdd=record.qdd[:rows], tau=record.tau[:rows])
-    try:
-        exc.history = build(part, rows)
-    except Exception:  # the partial record is a bonus: never hide the divergence behind another error
-        exc.history = None
+    exc.history = None
+    if rows >= 1:
+        part = SimpleNamespace(q=record.q[:rows], v=record.v[:rows], qdd=record.qdd[:rows], tau=record.tau[:rows])
+        try:
+            exc.history = build(part, rows)
+        except Exception:  # the partial record is a bonus: never hide the divergence behind another error
+            exc.history = None
+    if exc.history is None and exc.args and _PROMISE in str(exc.args[0]):  # do not promise what is not there
+        head = str(exc.args[0]).split(_PROMISE)[0].rstrip("; ")
+        exc.args = (f"{head}; no partial History could be kept (SimulationDiverged.history is None)",)

@@ -18,7 +18,7 @@ from ._checks import as_batch, check_finite_output, fast_pair, fast_triple, fast
 from .errors import InvalidInput
 from .friction import DEFAULT_COULOMB_VELOCITY_SCALE, JointFriction
 from .model_checks import check_mass_matrix, check_model_inertias, singular_pivot, spread_configurations
-from .robot import Robot
+from .robot import Robot, require_robot
 
 __all__ = [
     "DEFAULT_COULOMB_VELOCITY_SCALE",
@@ -46,7 +46,8 @@ Array = NDArray[np.float64]
 
 # -- batched forms ---------------------------------------------------------------------------
 def _batches(robot: Robot, **arrays: tuple[Any, int]) -> tuple[list[Array], bool]:
-    """Check each named array as (N, size) (or one state), with one common N."""
+    """Check each named array as (N, size) (or one state), with one common N (``robot`` a Robot)."""
+    require_robot(robot, "the batched dynamics")
     checked, flags = [], []
     for name, (value, size) in arrays.items():
         array, batched = as_batch(value, size, name)

@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 from .dynamics import inverse_dynamics_batch
 from .errors import InfeasibleTrajectory, InvalidInput
 from .machine import hooks_of
-from .robot import Robot, prismatic_joints
+from .robot import Robot, prismatic_joints, require_robot
 from .trajectory.base import Trajectory
 from .violations import VIOLATION_KINDS, Violation, bound_violations
 
@@ -258,8 +258,7 @@ def check(robot: Robot, trajectory: Trajectory, *, dt: float = 1e-3, closed_loop
     Raises:
         InvalidInput: mismatched sizes, bad limits or step, unsupported joints.
     """
-    if not isinstance(robot, Robot):
-        raise InvalidInput(f"robot must be a hybrid5dof.Robot, got {type(robot).__name__}")
+    require_robot(robot, "feasibility.check")
     if not isinstance(trajectory, Trajectory):
         raise InvalidInput(f"trajectory must be a hybrid5dof.trajectory.Trajectory, got {type(trajectory).__name__}")
     if trajectory.nq != robot.nq:

@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 
 from .errors import InvalidParameters
 from .inertia import check_model_inertias
-from .robot import Robot
+from .robot import Robot, require_robot
 
 __all__ = ["check_mass_matrix", "check_model_inertias", "singular_pivot", "spread_configurations"]
 
@@ -51,6 +51,7 @@ def check_mass_matrix(robot: Robot, configurations: list[Array] | None = None) -
     dynamics is then undefined (Pinocchio returns NaN). A model singular only at isolated
     configurations would pass; such parameter sets are not physical machines.
     """
+    require_robot(robot, "check_mass_matrix")
     probes = _probe_configurations(robot) if configurations is None else [robot.check_q(q) for q in configurations]
     for q in probes:
         M = np.array(pin.crba(robot.model, robot.data, q))

@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from ._checks import as_finite_float, as_vector, check_rigid_transform, positive_int
 from .errors import ConvergenceError, InvalidInput
-from .robot import Robot
+from .robot import Robot, require_robot
 
 __all__ = ["IKResult", "solve"]
 
@@ -108,7 +108,7 @@ def solve(
         ConvergenceError: no convergence within ``max_iter`` (or a stall); the message gives the
             iterations and residual, and its ``result`` attribute holds the :class:`IKResult`.
     """
-    model = robot.model
+    model = require_robot(robot, "numerical_ik.solve").model
     frame_id = robot.tool_frame_id if frame is None else robot.frame_id(frame)
     goal = _target_se3(target)
     w = _weights(weights)

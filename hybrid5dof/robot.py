@@ -21,7 +21,7 @@ from .errors import InvalidInput, ModelError
 from .friction import JointFriction
 from .inertia import check_model_inertias
 
-__all__ = ["REFERENCE_FRAMES", "Robot", "prismatic_joints"]
+__all__ = ["REFERENCE_FRAMES", "Robot", "prismatic_joints", "require_robot"]
 
 
 #: Names accepted by ``reference=`` and their Pinocchio meaning.
@@ -326,3 +326,15 @@ class Robot:
         below the base). Bodies fixed to the base are left out (constant).
         """
         return pin.computePotentialEnergy(self.model, self.data, fast_vector(q, self._q_shape, "q"))  # a Python float
+
+
+def require_robot(robot: Any, what: str) -> Robot:
+    """``robot`` if it is a :class:`Robot` (a Pinocchio model of its own dynamics), else :class:`InvalidInput`.
+
+    Functions that run Pinocchio on ``robot.model`` call this: a closed-loop machine's robot view
+    (:class:`hybrid5dof.constrained.MachineRobot`) has no such model.
+    """
+    if not isinstance(robot, Robot):
+        raise InvalidInput(f"{what} needs a hybrid5dof.Robot (it runs Pinocchio on the robot's own model), got "
+                           f"{type(robot).__name__} {getattr(robot, 'name', '')!r}")
+    return robot

@@ -256,10 +256,11 @@ def simulate(
         invalid = first_invalid_row(robot, record, threshold)
         with_partial_history(exc, n_steps + 1 if invalid is None else invalid[0], partial, record)
         raise
-    except SingularConfiguration as exc:  # a plant's dynamics refused the state (a closed loop at its singularity)
+    except SingularConfiguration as exc:  # a model (plant's or controller's) refused the state: a closed loop
         reached = first_invalid_row(robot, record, threshold)
         row = n_steps if reached is None else reached[0]
-        error = region_error(row, f"the plant's dynamics refused the state: {exc}", t, integrator)
+        error = region_error(row, f"a dynamics model refused the state (outside its valid region): {exc}", t,
+                             integrator)
         with_partial_history(error, row, partial, record)
         raise error from exc
     finally:

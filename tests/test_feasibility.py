@@ -218,7 +218,7 @@ def test_bad_arguments_are_rejected(robot, kwargs, match):
 def test_mismatched_robot_and_trajectory_are_rejected(robot):
     with pytest.raises(InvalidInput, match=r"trajectory has nq = 2 but the robot has nq = 5"):
         feasibility.check(robot, trajectory.quintic([0.0, 0.0], [1.0, 1.0], 1.0))
-    with pytest.raises(InvalidInput, match=r"robot must be a hybrid5dof.Robot, got str"):
+    with pytest.raises(InvalidInput, match=r"feasibility.check needs a hybrid5dof.Robot .*got str"):
         feasibility.check("robot", trajectory.saddle())  # type: ignore[arg-type]
     with pytest.raises(InvalidInput, match=r"trajectory must be a hybrid5dof.trajectory.Trajectory, got list"):
         feasibility.check(robot, [0.0])  # type: ignore[arg-type]

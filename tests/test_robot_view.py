@@ -17,13 +17,13 @@ import pytest
 from hypothesis import given, settings
 
 import hybrid5dof
-from hybrid5dof import control, simulate, trajectory
+from hybrid5dof import control, dynamics, manipulability, numerical_ik, resolved_rate, simulate, trajectory
 from hybrid5dof.constrained import ClosedLoopMachine
 from hybrid5dof.constrained.robot_view import MachineRobot
 from hybrid5dof.control import Controller
-from hybrid5dof.errors import ModelError, SimulationDiverged
+from hybrid5dof.errors import InfeasibleTrajectory, ModelError, SimulationDiverged
 from hybrid5dof.viz import RobotScene, export_html
-from tests.test_five_bar import HAND_ENERGY, HAND_P, hand_tau, near_reference, small
+from tests.test_five_bar import _JP, HAND_ENERGY, HAND_P, hand_tau, near_reference, small
 
 START, GOAL = np.radians([120.0, 60.0]), np.radians([100.0, 85.0])
 
@@ -99,6 +99,18 @@ def test_coriolis_matrix_identities(view, q, v):
     np.testing.assert_allclose(skew + skew.T, 0.0, atol=1e-7)
 
 
+@settings(max_examples=25)
+@given(near_reference())
+def test_the_tool_jacobian_is_the_hand_derivative_of_p(view, q):
+    J = view.jacobian(q)
+    np.testing.assert_allclose(J[[0, 2]], np.asarray(_JP(*q), dtype=float), atol=1e-12)  # ∂(x, z)/∂θ by sympy
+    np.testing.assert_allclose(J[1], 0.0, atol=1e-14)  # planar: nothing along y
+    assert np.isfinite(manipulability.manipulability(view, q, part="linear"))
+    rates = resolved_rate.resolved_rates(view, q, np.array([0.01, 0.0, 0.02, 0.0, 0.0, 0.0]),
+                                         weights=[1, 1, 1, 1e-6, 1e-6, 1e-6])
+    np.testing.assert_allclose(np.asarray(_JP(*q), dtype=float) @ rates.qdot, [0.01, 0.02], atol=1e-9)
+
+
 def test_pd_gravity_holds_and_sliding_mode_tracks_on_the_view(view):
     hold = trajectory.quintic(START, START, 0.3)
     still = simulate(view, hold, control.PDGravity(view, kp=100.0, kd=20.0), 1e-3)
@@ -125,15 +137,31 @@ def test_the_animation_draws_the_closed_tree(view, tracked, tmp_path):
                                        atol=1e-12)
 
 
-def test_a_reference_through_the_singularity_is_refused(view):
+def test_a_reference_through_the_singularity_is_refused_up_front(view):
     # past θ = (180°, 0°) |B1B2| exceeds 2 l_d = 0.7 m: the distal links align, then no configuration closes
     move = trajectory.quintic(START, np.radians([190.0, -10.0]), 0.5)
-    refused = r"t = 0\.\d+ s .*the plant's dynamics refused the state: theta = "
-    with pytest.raises(SimulationDiverged, match=refused) as caught:
+    with pytest.raises(InfeasibleTrajectory, match=r"theta1/theta2\) \|angle\| reaches .* < singular at 0\.0573°"):
         simulate(view, move, control.ComputedTorque(view), 1e-3)
-    partial = caught.value.history
-    assert partial is not None and 10 < partial.t.size < 500 and np.all(np.isfinite(partial.q))
-    assert isinstance(caught.value.__cause__, hybrid5dof.SingularConfiguration)
+
+
+@pytest.mark.parametrize("closed_loop", [False, True])
+def test_a_motion_that_falls_into_the_singularity_ends_with_its_partial_history(view, closed_loop):
+    """Unactuated, thrown at θ̇2 = 6 rad/s: the linkage reaches the singularity at ≈ 0.53 s (the reference holds)."""
+    hold = trajectory.quintic(START, START, 0.8)
+    with pytest.raises(SimulationDiverged) as caught:
+        simulate(view, hold, _Free(), 1e-3, v0=[0.0, 6.0], closed_loop=closed_loop)
+    message, partial = str(caught.value), caught.value.history
+    assert "valid region" in message or "assembly mode" in message
+    assert partial is not None and 0.4 < partial.t[-1] < 0.6 and np.all(np.isfinite(partial.q))
+    tip = np.array([HAND_P(*q).ravel() for q in partial.q[::25]])  # the History's tool is the hand model's P
+    np.testing.assert_allclose(partial.tool_pose[::25, :3, 3][:, [0, 2]], tip, atol=1e-7)
+
+
+def test_no_partial_history_is_promised_when_none_exists(view):
+    hold = trajectory.quintic(START, START, 0.2)
+    with pytest.raises(SimulationDiverged, match="no partial History could be kept") as caught:
+        simulate(view, hold, _Free(), 1e-3, q0=np.radians([180.0, 0.0]), allow_limit_violations=True)
+    assert caught.value.history is None
 
 
 def test_what_the_view_cannot_be_is_refused_clearly(view):
@@ -145,6 +173,10 @@ def test_what_the_view_cannot_be_is_refused_clearly(view):
     with pytest.raises(hybrid5dof.InvalidParameters, match="must be finite"):  # the joints-only model has no dynamics
         hybrid5dof.Robot(view.model, "p_1")
     assert np.all(np.isnan(pin.rnea(view.model, view.model.createData(), START, np.zeros(2), np.zeros(2))))
+    for call in (lambda: numerical_ik.solve(view, np.eye(4)), lambda: dynamics.check_mass_matrix(view),
+                 lambda: dynamics.inverse_dynamics_batch(view, START, np.zeros(2), np.zeros(2))):
+        with pytest.raises(hybrid5dof.InvalidInput, match="needs a hybrid5dof.Robot .*MachineRobot 'five_bar'"):
+            call()
     auto = simulate(view, move, control.ComputedTorque(view), 1e-3, backend="auto")
     assert "no compiled backend" in auto.metadata["backend"]
 
@@ -155,6 +187,10 @@ def test_no_view_without_a_tool_frame_or_tree_joints(bar):
         plain.as_robot()
     with pytest.raises(ModelError, match="unknown tool frame 'nowhere'"):
         MachineRobot(bar, "nowhere")
+    passive = ClosedLoopMachine(bar.tree, bar.closure_map, (1, 3), name="motors on the passive joints",
+                                tool_frame="p_1")
+    with pytest.raises(ModelError, match=r"actuators at the independent coordinates .*\[0, 2\].*actuated \[1, 3\]"):
+        passive.as_robot()
 
 
 def test_the_five_bar_example_runs_both_routes(tmp_path, capsys):

@@ -31,8 +31,9 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from ..dynamics import JointFriction, fast_pair, fast_vector
-from ..errors import ModelError
+from ..errors import InvalidInput, ModelError, SimulationDiverged, SingularConfiguration
 from ..machine import NO_HOOKS, MachineHooks
+from ..robot import REFERENCE_FRAMES, prismatic_joints
 
 __all__ = ["MachineRobot", "TreeIntegration"]
 
@@ -46,9 +47,14 @@ class TreeIntegration:
     the independent coordinates are the actuators' (the machine is fully actuated at those joints).
     """
 
+    #: Largest distance [rad or m] of the tree's passive joints from the closed form of their θ before
+    #: the run is stopped as having left the machine's assembly mode (Baumgarte keeps drift ≪ this).
+    MODE_TOLERANCE = 1e-3
+
     def __init__(self, machine: Any) -> None:
         self._machine = machine
         self.tree_names = [machine.model.names[j] for j in range(1, machine.model.njoints)]
+        self._revolute = ~np.array(prismatic_joints(machine.model))
 
     def tree_state(self, q: Array, v: Array) -> tuple[Array, Array]:
         """Loop-closed ``(q_tree, v_tree)`` of ``q, q̇`` (n,)."""
@@ -60,9 +66,25 @@ class TreeIntegration:
         return self._machine.to_independent(q_tree, v_tree)
 
     def accelerations(self, q_tree: Array, v_tree: Array, q: Array, effort: Array) -> tuple[Array, Array]:
-        """``(a_tree, q̈)`` under actuator efforts ``effort`` (n,) (friction already subtracted by the plant)."""
+        """``(a_tree, q̈)`` under actuator efforts ``effort`` (n,) (friction already subtracted by the plant).
+
+        Raises:
+            SingularConfiguration: ``q`` breaks the machine's singularity rule.
+            SimulationDiverged: the tree left the machine's assembly mode (it crossed a singularity
+                between two samples): its passive joints are off their closed form by > MODE_TOLERANCE.
+        """
+        closure = self._machine.closure_map
+        closure.check_singular(q)
+        offset = q_tree - closure.tree_configuration(q)
+        offset[self._revolute] = np.angle(np.exp(1j * offset[self._revolute]))  # whole turns are the same pose
+        worst = int(np.argmax(np.abs(offset)))
+        if abs(offset[worst]) > self.MODE_TOLERANCE:
+            raise SimulationDiverged(
+                f"the tree of {self._machine.name!r} left the machine's assembly mode at θ = {np.asarray(q).tolist()}: "
+                f"joint {self.tree_names[worst]!r} is {offset[worst]:.3g} from the closed form of θ (allowed "
+                f"{self.MODE_TOLERANCE:g}); it crossed a singularity between samples")
         a_tree = self._machine.tree_forward_dynamics(q_tree, v_tree, effort)
-        return a_tree, a_tree[list(self._machine.closure_map.independent)]
+        return a_tree, a_tree[list(closure.independent)]
 
 
 class _ViewHooks(MachineHooks):
@@ -134,8 +156,14 @@ class MachineRobot:
         if not tree.existFrame(tool_frame):
             frames = [frame.name for frame in tree.frames]
             raise ModelError(f"{machine.name}: unknown tool frame {tool_frame!r}; frames: {frames}")
+        if tuple(machine.actuated) != tuple(machine.closure_map.independent):
+            raise ModelError(f"{machine.name}: the robot view needs the actuators at the independent coordinates "
+                             f"(tree velocity indices {list(machine.closure_map.independent)}), got actuated "
+                             f"{list(machine.actuated)}: its efforts would not be the coordinates' efforts")
         self.closed, self.name = machine, machine.name
-        self.tool_frame_id = tree.getFrameId(tool_frame)
+        self.tool_frame = tool_frame
+        # the tree's frame index, kept private: view.model is the reduced model, whose frames differ
+        self._tool_frame_id = tree.getFrameId(tool_frame)
         kept = {tree.getJointId(name) for name in names}
         locked = [j for j in range(1, tree.njoints) if j not in kept]
         self.model = pin.buildReducedModel(tree, locked, pin.neutral(tree))  # lock values: frames only, unused
@@ -209,15 +237,44 @@ class MachineRobot:
         return fast_vector(v, self._shape, name)
 
     def fk(self, q: Any) -> pin.SE3:
-        """Tool pose (base frame) at independent coordinates ``q`` (n,), a copy."""
-        return pin.SE3(self.machine.tool_poses(self.check_q(q)[None, :])[0])
+        """Tool pose (base frame) at independent coordinates ``q`` (n,), a copy.
+
+        Raises:
+            SingularConfiguration: ``q`` breaks the machine's singularity rule.
+        """
+        q = self.check_q(q)
+        self.closed.closure_map.check_singular(q)
+        return pin.SE3(self.machine.tool_poses(q[None, :])[0])
 
     def tree_tool_poses(self, q: Array) -> Array:
-        """Tool poses (N, 4, 4) at independent coordinates ``q`` (N, n): the tree's forward kinematics."""
+        """Tool poses (N, 4, 4) at independent coordinates ``q`` (N, n): the tree's forward kinematics.
+
+        A row the machine's singularity rule refuses has no closed configuration: its pose is NaN
+        (a reference knowingly run outside the valid region, ``allow_limit_violations=True``).
+        """
         tree, data = self.closed.model, self._tree_data
-        out = np.empty((len(q), 4, 4))
+        out = np.full((len(q), 4, 4), np.nan)
         for k, qk in enumerate(np.asarray(q, dtype=float)):
-            pin.framesForwardKinematics(tree, data, self.closed.tree_configuration(fast_vector(qk, self._shape, "q")))
-            out[k] = data.oMf[self.tool_frame_id].homogeneous
+            try:
+                q_tree = self.closed.tree_configuration(fast_vector(qk, self._shape, "q"))
+            except SingularConfiguration:
+                continue
+            pin.framesForwardKinematics(tree, data, q_tree)
+            out[k] = data.oMf[self._tool_frame_id].homogeneous
         return out
+
+    def jacobian(self, q: Any, reference: str = "local_world_aligned", frame: str | None = None) -> Array:
+        """Geometric Jacobian (6, n) of a tree frame (the tool by default) in the independent coordinates.
+
+        ``J = J_tree G``: the tree's frame Jacobian (Pinocchio's ``reference`` meanings, as
+        :meth:`hybrid5dof.Robot.jacobian`) times the velocity map.
+        """
+        if reference not in REFERENCE_FRAMES:
+            raise InvalidInput(f"reference must be one of {sorted(REFERENCE_FRAMES)}, got {reference!r}")
+        tree, data = self.closed.model, self._tree_data
+        if frame is not None and not tree.existFrame(frame):
+            raise InvalidInput(f"unknown frame {frame!r}; valid frames: {sorted({f.name for f in tree.frames})}")
+        q_tree, G = self.closed.tree_configuration(self.check_q(q)), self.closed.velocity_map(q)
+        frame_id = self._tool_frame_id if frame is None else tree.getFrameId(frame)
+        return np.array(pin.computeFrameJacobian(tree, data, q_tree, frame_id, REFERENCE_FRAMES[reference])) @ G
 

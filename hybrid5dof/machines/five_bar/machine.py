@@ -7,13 +7,16 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
 from ...constrained import ClosedLoopMachine, build_constrained_tree, solver_settings
 from ...errors import InvalidInput, SingularConfiguration
 from ...machine import Display, MachineHooks
-from .closure import CLOSURE, FiveBarClosureMap
+from ...violations import Violation, bound_violations
+from .closure import CLOSURE, SINGULAR_SINE, FiveBarClosureMap, singularity_margin
 from .description import TIP_FRAMES, build_tree, viewer_robot
 from .params import REFERENCE, FiveBarParams
 
@@ -29,6 +32,16 @@ class FiveBarHooks(MachineHooks):
 
     def __init__(self, closure_map: FiveBarClosureMap) -> None:
         self._map = closure_map
+
+    def limit_violations(self, q: Array, times: Array, joint_names: list[str]) -> list[Violation]:
+        """The singularity rule passed by ``q`` (N, 2): the smallest alignment angle against its bound.
+
+        The alignment angle is asin of the smallest |sin| of the rule (distal–distal, proximal–distal);
+        0 where the loop cannot close at all.
+        """
+        angles = np.array([math.asin(min(1.0, min(singularity_margin(row, self._map.params)))) for row in q])
+        return bound_violations(angles, times, math.asin(SINGULAR_SINE), math.inf, "/".join(joint_names), 1,
+                                "singularity", True)
 
     def display(self) -> Display:
         """The tree with its visual geometry, drawn at the loop-closed configuration of θ."""
