@@ -249,3 +249,40 @@ def test_near_misses_keep_the_branch_and_stay_continuous(robot, exponent, side, 
     phi5 = traj.joint(traj.times(1e-3)).q[:, 4]
     assert np.all(phi5 * branch > 0.0)
     assert_no_jump(traj)
+
+
+@pytest.mark.parametrize("miss", [1e-5, 1e-7])
+def test_the_pole_report_finds_the_peak_of_a_miss_far_shorter_than_a_sample(miss):
+    """At 1 ms sampling a 1e-7 rad miss's φ4 spike (≈ miss / ω = 0.07 µs) falls between samples."""
+    traj = ToolPathTrajectory(parse_apt(_great_circle_program(miss)).timed(PartFrame(ORIGIN)))
+    report = pole_report(traj, dt=1e-3)
+    assert report.closest_angle == pytest.approx(miss, rel=1e-3)
+    assert report.peak_phi4_speed == pytest.approx(MotionLimits().angular_speed / math.sin(miss), rel=1e-2)
+    assert "EXCEEDS" in report.message()
+
+
+def test_a_horizontal_tool_axis_has_finite_rates_that_match_differences():
+    """The equator (φ5 = π): ∂a/∂ψ ∥ ∂a/∂φ5 there, so the closed-form rates are 0/0; a stencil takes over."""
+    program = "MULTAX/ON\nFEDRAT/3000\nGOTO/0,0,0,-1,0,0\nGOTO/10,0,0,0,-1,0\nGOTO/10,0,0,-0.6,0,0.8\n"
+    traj = ToolPathTrajectory(parse_apt(program).timed(PartFrame(ORIGIN)))
+    t = traj.times(1e-3)[1:-1]
+    sample = traj.joint(t)
+    assert np.all(np.isfinite(sample.qd)) and np.all(np.isfinite(sample.qdd))
+    h = 1e-6
+    forward, backward = traj.joint(t + h), traj.joint(t - h)
+    np.testing.assert_allclose((forward.q - backward.q) / (2 * h), sample.qd, atol=1e-5)
+    horizontal = np.abs(traj.tool_axis(t)[:, 2]) < 1e-12
+    assert horizontal.sum() > 100 and np.allclose(np.abs(sample.q[horizontal, 4]), math.pi)  # on the equator
+
+
+def test_a_brief_upward_axis_is_refused_at_construction_with_its_line():
+    program = ("MULTAX/ON\nFEDRAT/10\nGOTO/0,0,0,0.5,0,0.8660254\nGOTO/20,0,0,0.5,0,0.8660254\n"
+               "GOTO/20,0,0,1,0,-0.00001\nGOTO/20,0,0,0.5,0,0.8660254\n")  # 12 ms of a 120 s program
+    with pytest.raises(UnreachablePose, match=r"\(program line 5\) points upward \(a_z = 1e-05 > 0\)"):
+        ToolPathTrajectory(parse_apt(program).timed(PartFrame(ORIGIN)))
+
+
+@pytest.mark.parametrize(("psi0", "words"), [("abc", "numeric"), (math.nan, "finite"), (1e20, "within ±100 rad")])
+def test_psi0_is_checked(psi0, words):
+    with pytest.raises(hybrid5dof.InvalidInput, match=words):
+        ToolPathTrajectory(parse_apt(PROGRAM).timed(PartFrame(ORIGIN)), psi0=psi0)

@@ -11,7 +11,7 @@ Everything is in the robot base frame, SI (m, s, rad).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from ..errors import InvalidInput
 from .geometry import PathPoint
 
-__all__ = ["Hold", "Piece", "ToolMotion", "ToolMotionPath", "identity_law"]
+__all__ = ["Hold", "Piece", "ToolMotion", "ToolMotionPath", "by_piece", "identity_law"]
 
 Array = NDArray[np.float64]
 Law = Callable[[Array], tuple[Array, Array, Array]]
@@ -57,6 +57,20 @@ class Hold:
         zero = np.zeros((n, 3))
         return PathPoint(np.tile(self.point, (n, 1)), zero, zero.copy(), np.tile(self.axis, (n, 1)),
                          zero.copy(), zero.copy())
+
+
+def by_piece(index: NDArray[np.intp]) -> Iterator[tuple[int, NDArray[np.intp]]]:
+    """``(k, rows)`` for every piece k present in ``index`` (N,): the sample rows of piece k, in order.
+
+    One sort for all pieces (O(N log N)); a boolean mask per piece costs O(N × pieces), which made long
+    programs quadratic.
+    """
+    order = np.argsort(index, kind="stable")
+    ordered = index[order]
+    starts = np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]]) if ordered.size else np.zeros(0, dtype=np.intp)
+    ends = np.r_[starts[1:], ordered.size]
+    for start, end in zip(starts.tolist(), ends.tolist(), strict=True):
+        yield int(ordered[start]), order[start:end]
 
 
 def identity_law(t: Array) -> tuple[Array, Array, Array]:
@@ -131,10 +145,9 @@ class ToolMotionPath:
         times = np.asarray(t, dtype=float).reshape(-1)
         index = np.clip(np.searchsorted(self.starts, times, side="right") - 1, 0, len(self.pieces) - 1).astype(np.intp)
         u, ud, udd = np.empty_like(times), np.empty_like(times), np.empty_like(times)
-        for k in np.unique(index):
-            mask = index == k
+        for k, rows in by_piece(index):
             piece = self.pieces[k]
-            u[mask], ud[mask], udd[mask] = piece.parameter(times[mask] - piece.start)
+            u[rows], ud[rows], udd[rows] = piece.parameter(times[rows] - piece.start)
         return index, u, ud, udd
 
     def motion(self, t: Any) -> ToolMotion:
@@ -142,11 +155,10 @@ class ToolMotionPath:
         times = np.asarray(t, dtype=float)
         index, u, ud, udd = self.locate(times)
         fields = [np.empty((u.size, 3)) for _ in range(6)]
-        for k in np.unique(index):
-            mask = index == k
-            sample = _compose(self.pieces[k].geometry.at(u[mask]), ud[mask], udd[mask])
+        for k, rows in by_piece(index):
+            sample = _compose(self.pieces[k].geometry.at(u[rows]), ud[rows], udd[rows])
             for out, value in zip(fields, sample, strict=True):
-                out[mask] = value
+                out[rows] = value
         motion = ToolMotion(*fields)
         return motion if times.ndim == 1 else ToolMotion(*(f[0] for f in motion))
 

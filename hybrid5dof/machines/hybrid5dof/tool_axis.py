@@ -87,11 +87,13 @@ def axis_rates(psi: Array, phi5: Array, axis_rate: Array, axis_acc: Array) -> tu
     """(ψ̇, φ̇5, ψ̈, φ̈5) from the axis rate ȧ [1/s] and ä [1/s²] (N, 3): exact away from the pole.
 
     ä = J [ψ̈, φ̈5] + a_ψψ ψ̇² + 2 a_ψ5 ψ̇ φ̇5 + a_55 φ̇5². The conditioning degrades as 1/sin θ near
-    the pole (θ: angle from the pole); callers switch to a stencil below ~1e-6 rad.
+    the pole (θ: angle from the pole) and as 1/|π − |φ5|| near the equator (a horizontal axis, where
+    ∂a/∂ψ ∥ ∂a/∂φ5); callers switch to a stencil within ~1e-6 rad of either (NaN rows exactly there).
     """
     a_psi, a_5, a_psipsi, a_psi5, a_55 = axis_jacobian(psi, phi5)
     psi_d, phi5_d = _solve(a_psi, a_5, axis_rate)
     w1, w2 = psi_d[:, None], phi5_d[:, None]
-    curvature = a_psipsi * w1 * w1 + 2.0 * a_psi5 * w1 * w2 + a_55 * w2 * w2
+    with np.errstate(invalid="ignore"):  # NaN rows of a singular solve (pole, equator): the caller replaces them
+        curvature = a_psipsi * w1 * w1 + 2.0 * a_psi5 * w1 * w2 + a_55 * w2 * w2
     psi_dd, phi5_dd = _solve(a_psi, a_5, axis_acc - curvature)
     return psi_d, phi5_d, psi_dd, phi5_dd

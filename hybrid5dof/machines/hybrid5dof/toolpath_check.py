@@ -10,14 +10,20 @@ speed and the joint's speed rating (``Params.velocity_limits[3]``); the general 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import minimize_scalar
 
-from .tool_axis import angle_from_pole
+from .tool_axis import angle_from_pole, axis_rates
+from .toolpath_plan import POLE
 
-__all__ = ["PoleReport", "pole_report"]
+__all__ = ["REFINE_BELOW", "PoleReport", "pole_report"]
+
+Array = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -61,12 +67,64 @@ class PoleReport:
 
 
 def pole_report(trajectory: Any, dt: float = 1e-3) -> PoleReport:
-    """Sample a :class:`~.toolpath_ik.ToolPathTrajectory` every ``dt`` s and report φ4 near the pole."""
+    """Report φ4 near the pole along a :class:`~.toolpath_ik.ToolPathTrajectory`.
+
+    The path is sampled every ``dt`` s; then each local minimum of the axis' angle from the pole
+    (below :data:`REFINE_BELOW`) is refined: the closest approach by a bounded scalar minimisation
+    between its neighbouring samples, and φ̇4 on a grid of ±10 widths (angle / axis speed) around it.
+    A near miss's φ4 spike lasts about miss / ω, far shorter than ``dt``: sampling alone misses it.
+    """
     times = trajectory.times(dt)
-    axis = trajectory.tool_axis(times)
-    angle = angle_from_pole(axis)
+    angle = angle_from_pole(trajectory.tool_axis(times))
     speed = np.abs(trajectory.joint(times).qd[:, 3])
+    parts = [(times, angle, speed), *_refined(trajectory, times, angle)]
+    times, angle, speed = (np.concatenate([part[i] for part in parts]) for i in range(3))
     closest, peak = int(np.argmin(angle)), int(np.argmax(speed))
     dwell = sum(piece.duration for piece in trajectory.motion.pieces if piece.kind == "dwell")
     return PoleReport(float(angle[closest]), float(times[closest]), float(speed[peak]), float(times[peak]),
                       float(angle[peak]), float(trajectory.params.velocity_limits[3]), float(dwell))
+
+
+#: Local minima of the axis' angle from the pole below this [rad] are refined by :func:`pole_report`.
+REFINE_BELOW = 0.2
+_MAX_REFINED = 200
+
+
+def _refined(trajectory: Any, times: Array, angle: Array) -> Iterator[tuple[Array, Array, Array]]:
+    """(times, angles, |φ̇4|) around each refined closest approach of the sampled path."""
+    if times.size < 2:
+        return
+    inner = np.flatnonzero((angle[1:-1] < angle[:-2]) & (angle[1:-1] <= angle[2:])) + 1
+    ends = [k for k in (0, times.size - 1) if angle[k] <= angle[min(max(k, 1), times.size - 2)]]
+    candidates = np.union1d(inner, ends).astype(int)
+    candidates = candidates[angle[candidates] < REFINE_BELOW]
+    candidates = candidates[np.argsort(angle[candidates])[:_MAX_REFINED]]
+
+    def angle_at(t: float) -> float:
+        return float(angle_from_pole(trajectory.tool_axis(np.array([t])))[0])
+
+    for k in candidates.tolist():
+        lo, hi = float(times[max(k - 1, 0)]), float(times[min(k + 1, times.size - 1)])
+        best = minimize_scalar(angle_at, bounds=(lo, hi), method="bounded",
+                               options={"xatol": 1e-15 * max(1.0, abs(hi))})
+        t_star = float(best.x)
+        omega = float(np.linalg.norm(trajectory.motion.motion(np.array([t_star])).axis_rate[0]))
+        width = max(angle_at(t_star), 1e-12) / max(omega, 1e-12)
+        near = np.unique(np.clip(t_star + np.linspace(-10.0, 10.0, 81) * width, lo, hi))
+        yield near, angle_from_pole(trajectory.tool_axis(near)), _phi4_speed(trajectory, near)
+
+
+def _phi4_speed(trajectory: Any, times: Array) -> Array:
+    """|φ̇4| at ``times``, with ψ̇ by implicit differentiation of the axis wherever the axis is off the pole.
+
+    The trajectory's own rates come from a stencil over ±1e-4 rad of axis travel within 1e-6 rad of
+    the pole (right for a crossing, where ψ is smooth); a nearer miss swings ψ within that span, and
+    the stencil returns the swing's average. Off the pole the implicit derivative is exact (its
+    rounding grows only as 1/angle where the axis heads for the pole, i.e. at a crossing).
+    """
+    sample, motion = trajectory.joint(times), trajectory.motion.motion(times)
+    psi, phi5 = sample.q[:, 1] + sample.q[:, 3], sample.q[:, 4]
+    psi_d = axis_rates(psi, phi5, motion.axis_rate, motion.axis_acc)[0]
+    exact = np.abs(psi_d - sample.qd[:, 1])
+    off_pole = (angle_from_pole(motion.axis) > 10.0 * POLE) & np.isfinite(exact)
+    return np.where(off_pole, np.maximum(exact, np.abs(sample.qd[:, 3])), np.abs(sample.qd[:, 3]))

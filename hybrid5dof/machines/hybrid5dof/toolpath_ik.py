@@ -6,9 +6,10 @@ continuous branch planned by :mod:`.toolpath_plan` (no branch flips, φ4 and φ5
 
 **Accuracy: analytic.** q(t) is the closed form at every queried t (not interpolated); q̇, q̈ are
 the exact rates of the position joints (SPEC §4 differentiated) and of (ψ, φ5) by implicit
-differentiation of the axis. Within :data:`NEAR_POLE` of the pole, where that differentiation is
-ill-conditioned, the rates of ψ and φ5 come from a cubic through four closed-form samples of the
-path parameter 1e-4 rad of axis travel away (error O(h²) relative on q̈). Every batch of samples is
+differentiation of the axis. Within :data:`NEAR_POLE` of the pole or of the equator (a horizontal
+axis, φ5 = ±π, where ∂a/∂ψ ∥ ∂a/∂φ5), where that differentiation is ill-conditioned, the rates of
+ψ and φ5 come from a cubic through four closed-form samples of the path parameter 1e-4 rad of axis
+travel away (error O(h²) relative on q̈). Every batch of samples is
 checked by the closed-form FK: tip within 1e-9 m, axis within 1e-9 rad, or an internal error is raised.
 
 At a pole departure from rest where ψ must change (the previous ψ is not the departure limit), a
@@ -26,7 +27,7 @@ from numpy.typing import NDArray
 
 from ..._checks import as_finite_float
 from ...errors import Hybrid5dofError, InvalidInput, UnreachablePose
-from ...toolpath.motion import Hold, ToolMotion, ToolMotionPath
+from ...toolpath.motion import Hold, ToolMotion, ToolMotionPath, by_piece
 from ...trajectory.base import JointSample, TaskSample, Trajectory, _unbatch, as_times
 from ...trajectory.timescaling import polynomial_scaling
 from ._resolve import resolve_params
@@ -46,6 +47,7 @@ NEAR_POLE = 1e-6
 FK_TOLERANCE = 1e-9
 _STENCIL_TRAVEL = 1e-4  # rad of axis travel between stencil points
 _UPWARD_SLACK = 1e-12  # a_z may exceed 0 by rounding only
+_MAX_PSI0 = 100.0  # rad: a few turns either way; far beyond, the angles lose the digits the FK check needs
 # quintic rest-to-rest: peak speed 15/8 Δ/T, peak acceleration 10/√3 Δ/T²
 _QUINTIC_SPEED, _QUINTIC_ACCEL = 1.875, 10.0 / math.sqrt(3.0)
 
@@ -76,6 +78,8 @@ class ToolPathTrajectory(Trajectory):
         for label, value in (("spin_speed", spin_speed), ("spin_acceleration", spin_acceleration)):
             if not as_finite_float(value, label) > 0.0:  # a string or NaN: InvalidInput naming it
                 raise InvalidInput(f"{label} must be a finite number > 0, got {value!r}")
+        if psi0 is not None and not abs(as_finite_float(psi0, "psi0")) <= _MAX_PSI0:
+            raise InvalidInput(f"psi0 must be an angle within ±{_MAX_PSI0:g} rad (φ2 + φ4 at the start), got {psi0!r}")
         self.params = resolve_params(params)
         self.branch, self.spin_speed, self.spin_acceleration = branch, float(spin_speed), float(spin_acceleration)
         self._check_reach(motion)
@@ -103,14 +107,26 @@ class ToolPathTrajectory(Trajectory):
 
     # -- planning ----------------------------------------------------------------------------
     def _check_reach(self, motion: ToolMotionPath) -> None:
-        times = np.linspace(0.0, motion.duration, max(2001, 20 * len(motion.pieces) + 1))
+        """Every piece's ends and 17 points inside it, and a uniform grid: axis downward, tip in reach.
+
+        The ends hold every programmed point (a great circle between two axes of the lower hemisphere
+        stays in it, so a linear move is settled there); the inner points catch curved pieces.
+        """
+        inner = np.linspace(0.0, 1.0, 17)
+        for piece in motion.pieces:  # piece by piece: a refused point is named by its own program line
+            times = piece.start + inner * piece.duration
+            axis = piece.geometry.at(piece.parameter(inner * piece.duration)[0]).axis
+            up = axis[:, 2] > _UPWARD_SLACK
+            if np.any(up):
+                i = int(np.argmax(up))
+                line = getattr(piece.geometry, "line", 0)
+                where = f" (program line {line})" if line else ""
+                raise UnreachablePose(
+                    f"the tool axis {axis[i].tolist()} at t = {times[i]:.6g} s{where} points upward (a_z = "
+                    f"{axis[i, 2]:.3g} > 0): the robot reaches only the lower hemisphere of tool directions")
+        times = np.unique(np.concatenate(
+            [np.linspace(0.0, motion.duration, 2001)] + [p.start + inner * p.duration for p in motion.pieces]))
         sample = motion.motion(times)
-        up = sample.axis[:, 2] > _UPWARD_SLACK
-        if np.any(up):
-            i = int(np.argmax(up))
-            raise UnreachablePose(
-                f"the tool axis {np.round(sample.axis[i], 6).tolist()} at t = {times[i]:.6g} s points upward "
-                "(a_z > 0): the robot reaches only the lower hemisphere of tool directions")
         joint_from_task(TaskSample(sample.p, sample.v, sample.a), times, 0.0, 0.0, self.params)
 
     @staticmethod
@@ -213,25 +229,27 @@ class ToolPathTrajectory(Trajectory):
                      times: Array) -> tuple[Array, ...]:
         n = u.size
         psi, phi5, psi_d, phi5_d, psi_dd, phi5_dd = (np.zeros(n) for _ in range(6))
-        for k in np.unique(index):
-            mask = index == k
+        for k, rows in by_piece(index):
             plan, piece = self.plans[k], self.motion.pieces[k]
             if plan.kind == "hold" and plan.phi4 is not None:
-                phi5[mask] = plan.phi5_start  # ψ = φ2 + φ4 (held): set in _joint from φ2
+                phi5[rows] = plan.phi5_start  # ψ = φ2 + φ4 (held): set in _joint from φ2
             elif plan.kind == "hold":
-                psi[mask], phi5[mask] = plan.psi_start, plan.phi5_start
+                psi[rows], phi5[rows] = plan.psi_start, plan.phi5_start
             elif plan.kind == "spin":
                 law = polynomial_scaling("quintic", piece.duration)
-                s, sd, sdd = law(times[mask] - piece.start)
-                psi[mask] = plan.psi_start + plan.turn * s
-                psi_d[mask], psi_dd[mask] = plan.turn * sd, plan.turn * sdd
-                phi5[mask] = plan.phi5_start
+                s, sd, sdd = law(times[rows] - piece.start)
+                psi[rows] = plan.psi_start + plan.turn * s
+                psi_d[rows], psi_dd[rows] = plan.turn * sd, plan.turn * sdd
+                phi5[rows] = plan.phi5_start
             else:
-                axis = sample.axis[mask]
-                psi[mask], phi5[mask] = self._closed_form(plan, u[mask], axis)
-                rates = axis_rates(psi[mask], phi5[mask], sample.axis_rate[mask], sample.axis_acc[mask])
-                psi_d[mask], phi5_d[mask], psi_dd[mask], phi5_dd[mask] = rates
-                near = np.flatnonzero(mask)[angle_from_pole(axis) < NEAR_POLE]
+                axis = sample.axis[rows]
+                psi[rows], phi5[rows] = self._closed_form(plan, u[rows], axis)
+                rates = axis_rates(psi[rows], phi5[rows], sample.axis_rate[rows], sample.axis_acc[rows])
+                psi_d[rows], phi5_d[rows], psi_dd[rows], phi5_dd[rows] = rates
+                # the closed-form rates are ill-conditioned at the pole and at the equator (φ5 = ±π, a
+                # horizontal axis, where ∂a/∂ψ ∥ ∂a/∂φ5): a stencil of closed-form samples there
+                equator = np.abs(math.pi - np.abs(np.angle(np.exp(1j * phi5[rows])))) < NEAR_POLE
+                near = rows[(angle_from_pole(axis) < NEAR_POLE) | equator]
                 if near.size:
                     value, d1, d2, f1, f2 = self._stencil(int(k), u[near])
                     at_pole = angle_from_pole(sample.axis[near]) < POLE
@@ -247,11 +265,10 @@ class ToolPathTrajectory(Trajectory):
         position = joint_from_task(TaskSample(sample.p, sample.v, sample.a), times, 0.0, 0.0, self.params)
         psi, phi5, psi_d, phi5_d, psi_dd, phi5_dd = self._orientation(index, u, ud, udd, sample, times)
         q, qd, qdd = position.q.copy(), position.qd.copy(), position.qdd.copy()
-        for k in np.unique(index):
+        for k, rows in by_piece(index):
             held = self.plans[k].phi4
             if held is not None:
-                mask = index == k
-                psi[mask], psi_d[mask], psi_dd[mask] = q[mask, 1] + held, qd[mask, 1], qdd[mask, 1]
+                psi[rows], psi_d[rows], psi_dd[rows] = q[rows, 1] + held, qd[rows, 1], qdd[rows, 1]
         q[:, 3], q[:, 4] = psi - q[:, 1], phi5
         qd[:, 3], qd[:, 4] = psi_d - qd[:, 1], phi5_d
         qdd[:, 3], qdd[:, 4] = psi_dd - qdd[:, 1], phi5_dd
