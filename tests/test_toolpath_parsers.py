@@ -55,6 +55,14 @@ def test_apt_feed_units_and_multax_default():
     assert any("no FINI" in note for note in path.notes)
 
 
+@pytest.mark.parametrize("partno", ["PARTNO BRACKET 7", "PARTNO/BRACKET 7", "partno / BRACKET 7"])
+def test_apt_partno_with_or_without_slash_and_comments_after_fini(partno):
+    path = parse_apt(f"{partno}\nFEDRAT/5\nGOTO/0,0,0\nGOTO/1e9,0,-.5E3\nFINI\n$$ trailing comment\n\n")
+    assert path.name == "BRACKET 7"
+    np.testing.assert_array_equal(path.points[-1], [1e6, 0.0, -0.5])  # 1e9 mm: the largest coordinate
+    assert not any("no FINI" in note for note in path.notes)
+
+
 @pytest.mark.parametrize(("program", "line", "words"), [
     ("UNITS/MM\nGOTO/0,0,0\nGOTO/1,0,0\n", 3, "no FEDRAT"),
     ("UNITS/MM\nFEDRAT/100\nGOTO/0,0,0\nSPINDL/3000\n", 4, "unknown statement 'SPINDL'"),
@@ -70,6 +78,19 @@ def test_apt_feed_units_and_multax_default():
     ("MULTAX/ON\nFEDRAT/9\nGOTO/0,0,0,0,0,1\nGOTO/1,0,0,0,0,-1\n", 4, "180°"),
     ("UNITS/MM\nFEDRAT/5\nGOTO/0,0,0\n", 3, "no motion"),
     ("GOTO 1,2,3\n", 1, "cannot read"),
+    # numbers that overflow to inf, or whose SI value is beyond any machine (|x| ≤ 1e6 m)
+    ("UNITS/MM\nMULTAX/ON\nFEDRAT/3000,MMPM\nGOTO/0,0,0,0,0,1\nGOTO/1e400,0,0,0,0,1\n", 5,
+     "GOTO coordinate 1 must be finite .*got '1e400'"),
+    ("FEDRAT/5\nGOTO/0,0,0\nGOTO/0," + "9" * 400 + ",0\n", 3, "GOTO coordinate 2 must be finite"),
+    ("MULTAX/ON\nGOTO/0,0,0,0,0,-1e400\n", 2, "GOTO coordinate 6 must be finite"),
+    ("FEDRAT/1e400\n", 1, "FEDRAT feed must be finite"),
+    ("FEDRAT/5\nGOTO/0,0,0\nGOTO/0,1e308,0\n", 3, r"GOTO coordinate 2 = 1e\+308 mm is out of range.*1e\+09 mm"),
+    ("UNITS/INCHES\nFEDRAT/5\nGOTO/0,0,0\nGOTO/0,0,-4e7\n", 4, "GOTO coordinate 3 .* out of range"),
+    # nothing but comments may follow FINI; a RAPID must be followed by its GOTO
+    ("FEDRAT/5\nGOTO/0,0,0\nGOTO/1,0,0\nFINI\nPARTNO renamed\n", 5, "'PARTNO renamed' after FINI .line 4"),
+    ("FEDRAT/5\nGOTO/0,0,0\nGOTO/1,0,0\nFINI\n$$ c\n\nGOTO 2,0,0\n", 7, "after FINI"),
+    ("FEDRAT/5\nGOTO/0,0,0\nGOTO/1,0,0\nRAPID\nFINI\n", 4, "RAPID is not followed by a GOTO .FINI on line 5"),
+    ("FEDRAT/5\nGOTO/0,0,0\nGOTO/1,0,0\nRAPID\n$$ end\n", 4, "RAPID is not followed by a GOTO .the program ends"),
 ])
 def test_apt_errors_name_the_line(program, line, words):
     with pytest.raises(ProgramError, match=words) as info:
@@ -196,8 +217,31 @@ def test_gcode_fixed_tool_axis_and_reader(tmp_path):
     ("G1 X1 F100\nG1 X2 N5\n", 2, "must start the line"),
     ("G1 F0 X1\n", 1, "must be > 0"),
     ("G21\n", 1, "no motion"),
+    ("G1 X1 F100\nG1 X" + "9" * 400 + "\n", 2, "X = 99999.*400 characters. must be finite"),
+    ("G1 X1 F100\nG1 X2000000000\n", 2, r"X2e\+09 is out of range: \|X\| must be ≤ 1e\+09 mm"),
+    ("G20 G1 X1 F100\nG2 X1 Y0 I0 J50000000\n", 2, r"J5e\+07 is out of range: \|J\| must be ≤ 3.937e\+07 inch"),
+    ("G1 X1 F100\nG1.5 X10\n", 2, r"unsupported G1\.5; supported: G0 G1 G2 G3 G17"),
+    ("G1 X1 F100\nM3.5\n", 2, r"unsupported M3\.5; supported: M2 M3"),
+    ("G1 X1 F100\nG-1 X2\n", 2, "unsupported G-1; supported"),
+    ("G1 X0.004 F100\nG2 X0.002 Y0 I-0.002\n", 2, "arc end lies on its centre"),
+    ("G1 X1 F100\nG2 X1 Y0 I0 J0\n", 2, "arc start lies on its centre"),
 ])
 def test_gcode_errors_name_the_line(program, line, words):
     with pytest.raises(ProgramError, match=words) as info:
         parse_gcode(program, "p.nc")
     assert info.value.line == line
+
+
+@pytest.mark.parametrize(("program", "probe", "expected"), [
+    # gcodeparser splits 1e-05 into the words 1 and E-5: each number must reach it positional and exact
+    ("G1 X10 Y0.00001 F1000\n", lambda path: path.moves[0].end[1], 0.00001 * 1e-3),
+    ("G1 X-0.00005 F1000\n", lambda path: path.moves[0].end[0], -0.00005 * 1e-3),
+    ("G1 X1 F0.00001\n", lambda path: path.moves[0].feed, 0.00001 * 1e-3 / 60.0),
+    ("G1 X10 F100\nG2 X0 Y0 I-5 J0.000001\n", lambda path: path.moves[1].centre[1], 0.000001 * 1e-3),
+    ("G1 X1 F10000000000000000\n", lambda path: path.moves[0].feed, 1e16 * 1e-3 / 60.0),
+    ("G1 X1000000000 F100\n", lambda path: path.moves[0].end[0], 1e6),  # 1e9 mm: the largest coordinate
+    ("G1 X0.1 F100 S12345678901234567890\n", lambda path: path.notes[0],
+     "line 1: S1.23457e+19 (no effect on the path)"),
+])
+def test_gcode_numbers_of_any_size_are_read_exactly(program, probe, expected):
+    assert probe(parse_gcode(program)) == expected

@@ -2,14 +2,16 @@
 
 Supported statements (case-insensitive; anything else is an error naming the line)::
 
-    PARTNO text            program name
+    PARTNO text | PARTNO/text  program name (the rest of the statement)
     UNITS/MM | UNITS/INCHES  length unit of what follows (default mm)
     MULTAX[/ON] | MULTAX/OFF GOTO carries a tool axis (i, j, k) or not
     FEDRAT/f[,MMPM|IPM]    feed in unit/min (the unit of UNITS when omitted)
-    RAPID                  the next GOTO is a positioning move at the rapid speed
+    RAPID                  the next GOTO is a positioning move at the rapid speed (one must follow)
     GOTO/x,y,z[,i,j,k]     go to the point (with the axis under MULTAX/ON)
-    FINI                   end of the program (nothing may follow)
+    FINI                   end of the program (only comments and blank lines may follow)
     $$ comment             to the end of the line; a line ending in a single $ continues
+
+Numbers must be finite, and coordinates at most :data:`MAX_COORDINATE` in SI.
 
 In APT the vector (i, j, k) points from the tool tip towards the spindle; the robot's tool z axis
 points from the spindle into the workpiece, so the path stores −(i, j, k), normalized. The first
@@ -29,12 +31,16 @@ from .errors import ProgramError
 from .geometry import SAME_AXIS, LinearMove
 from .path import ToolPath, feed_in_si
 
-__all__ = ["UNIT_LENGTHS", "parse_apt", "read_apt"]
+__all__ = ["MAX_COORDINATE", "UNIT_LENGTHS", "parse_apt", "read_apt"]
 
 Array = NDArray[np.float64]
 
 #: Length of one program unit [m].
 UNIT_LENGTHS = {"mm": 1e-3, "inch": 0.0254}
+#: Largest |coordinate| [m] a program may hold: far beyond any machine, small enough that squares
+#: and sums of coordinates stay finite.
+MAX_COORDINATE = 1e6
+_PARTNO = re.compile(r"^PARTNO(?:\s*/|\s+|$)(.*)$", re.IGNORECASE | re.DOTALL)
 _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 _WORD = re.compile(r"^([A-Za-z][A-Za-z0-9]*)\s*(?:/(.*))?$")
 _UNIT_WORDS = {"MM": "mm", "INCHES": "inch", "INCH": "inch"}
@@ -49,7 +55,7 @@ class _AptState:
         self.multax = False
         self.axis = np.array([0.0, 0.0, -1.0])  # APT default tool axis (0, 0, 1), robot convention
         self.feed: float | None = None
-        self.rapid_next = False
+        self.rapid_next = 0  # line of a RAPID waiting for its GOTO
         self.position: Array | None = None
         self.finished = 0
         self.name = Path(source).stem if source != "<string>" else "apt program"
@@ -64,7 +70,11 @@ def _number(text: str, what: str, state: _AptState, line: int) -> float:
     value = text.strip()
     if not _NUMBER.match(value):
         raise state.error(line, f"{what} must be a number, got {value!r}")
-    return float(value)
+    number = float(value)
+    if not math.isfinite(number):  # 1e400 or 400 digits: the regex admits them, the float overflows
+        shown = value if len(value) <= 24 else f"{value[:12]}…{value[-6:]} ({len(value)} characters)"
+        raise state.error(line, f"{what} must be finite (|value| < 1.8e308), got {shown!r}")
+    return number
 
 
 def _statements(text: str) -> list[tuple[int, str]]:
@@ -94,16 +104,21 @@ def _goto(args: list[str], state: _AptState, line: int) -> None:
         mode = "MULTAX/ON: x,y,z,i,j,k" if state.multax else "MULTAX/OFF: x,y,z"
         raise state.error(line, f"GOTO needs {expected} values under {mode}, got {len(values)}")
     scale = UNIT_LENGTHS[state.units]
+    unit_name = "inch" if state.units == "inch" else "mm"
+    for i, value in enumerate(values[:3]):
+        if abs(value) * scale > MAX_COORDINATE:
+            raise state.error(line, f"GOTO coordinate {i + 1} = {value:g} {unit_name} is out of range: |x| must be "
+                                    f"≤ {MAX_COORDINATE / scale:.4g} {unit_name} ({MAX_COORDINATE:g} m)")
     point = np.array(values[:3]) * scale
     axis = state.axis
     if state.multax:
         ijk = np.array(values[3:])
-        norm = float(np.linalg.norm(ijk))
+        norm = math.hypot(*values[3:])  # no overflow for huge components (they are refused below)
         if abs(norm - 1.0) > _AXIS_TOLERANCE:
             raise state.error(line, f"GOTO tool axis (i, j, k) = {ijk.tolist()} is not a unit vector "
                                     f"(|ijk| = {norm:.6g}, must be 1 within {_AXIS_TOLERANCE:g})")
         axis = -ijk / norm
-    rapid, state.rapid_next = state.rapid_next, False
+    rapid, state.rapid_next = bool(state.rapid_next), 0
     if state.position is None:
         state.position, state.axis = point, axis
         return
@@ -122,17 +137,19 @@ def _goto(args: list[str], state: _AptState, line: int) -> None:
 
 
 def _statement(statement: str, state: _AptState, line: int) -> None:
-    head = statement.split(None, 1)
-    if head[0].upper() == "PARTNO":
-        state.name = head[1].strip() if len(head) > 1 else state.name
+    if state.finished:  # before reading the statement: whatever it is, it must not be there
+        shown = statement if len(statement) <= 30 else statement[:27] + "..."
+        raise state.error(line, f"{shown!r} after FINI (line {state.finished}): FINI must end the program "
+                                "(only $$ comments and blank lines may follow)")
+    partno = _PARTNO.match(statement)
+    if partno:
+        state.name = partno.group(1).strip() or state.name
         return
     match = _WORD.match(statement)
     if not match:
         raise state.error(line, f"cannot read {statement!r}: expected WORD or WORD/arguments")
     word, rest = match.group(1).upper(), match.group(2)
     args = [] if rest is None else [a.strip() for a in rest.split(",")]
-    if state.finished:
-        raise state.error(line, f"{word} after FINI (line {state.finished}): FINI must end the program")
     if word == "GOTO":
         _goto(args, state, line)
     elif word == "UNITS":
@@ -149,12 +166,20 @@ def _statement(statement: str, state: _AptState, line: int) -> None:
         if args:
             raise state.error(line, f"{word} takes no arguments, got {rest!r}")
         if word == "RAPID":
-            state.rapid_next = True
+            state.rapid_next = line
         else:
+            _no_pending_rapid(state, f"FINI on line {line}")
             state.finished = line
     else:
         raise state.error(line, f"unknown statement {word!r}; supported: PARTNO, UNITS, MULTAX, FEDRAT, RAPID, "
                                 "GOTO, FINI and $$ comments")
+
+
+def _no_pending_rapid(state: _AptState, ending: str) -> None:
+    """Refuse a RAPID that no GOTO followed: it would be dropped without effect."""
+    if state.rapid_next:
+        raise state.error(state.rapid_next, f"RAPID is not followed by a GOTO ({ending}): RAPID makes the next "
+                                            "GOTO a rapid move, so a GOTO must follow it")
 
 
 def _fedrat(args: list[str], state: _AptState, line: int) -> None:
@@ -183,12 +208,14 @@ def parse_apt(text: str, source: str = "<string>") -> ToolPath:
         The :class:`ToolPath` in the part frame, SI; ``units`` is the last UNITS in force.
 
     Raises:
-        ProgramError: an unknown or malformed statement (with its line), a GOTO before any feed,
-            a statement after FINI, or a program without motion.
+        ProgramError: an unknown or malformed statement (with its line), a number that is not
+            finite or a coordinate beyond :data:`MAX_COORDINATE`, a GOTO before any feed, a RAPID
+            without its GOTO, a statement after FINI, or a program without motion.
     """
     state = _AptState(source)
     for line, statement in _statements(text):
         _statement(statement, state, line)
+    _no_pending_rapid(state, "the program ends")
     if not state.moves:
         raise ProgramError(source, max(1, len(text.splitlines())), "the program has no motion (fewer than two "
                                                                     "distinct GOTO points)")

@@ -16,7 +16,9 @@ Supported (anything else is an error naming the line; nothing is skipped silentl
 Words are split by the PyPI package ``gcodeparser`` after a strict lexical check here: that
 package (a 3D-printer dialect reader) drops lines without a G/M/T word (ISO modal lines such as
 ``X10 Y20``), cuts a line at a parenthesized comment and fails on numbers such as ``X+1.``, so each
-line is validated and normalized first and its words are checked to come back complete.
+line is validated and normalized first and its words are checked to come back complete. Every
+number must be finite; X, Y, Z, I, J, K, R at most :data:`~hybrid5dof.toolpath.apt.MAX_COORDINATE`
+in SI.
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ import numpy as np
 from gcodeparser import parse_gcode_lines
 from numpy.typing import NDArray
 
-from .apt import UNIT_LENGTHS
+from .apt import MAX_COORDINATE, UNIT_LENGTHS
 from .errors import ProgramError
 from .geometry import ArcMove, LinearMove, unit
 from .path import ToolPath, feed_in_si
@@ -47,6 +49,7 @@ _M_NOTES = {3: "spindle on clockwise", 4: "spindle on counter-clockwise", 5: "sp
             8: "coolant on", 9: "coolant off", 2: "program end", 30: "program end"}
 _VALUE_WORDS = set("XYZIJKRFSTN")
 _OFFSET_WORDS = ("I", "J", "K")  # the centre offset along X, Y, Z
+_LENGTH_WORDS = ("X", "Y", "Z", "I", "J", "K", "R")
 #: Arc plane: (first axis, second axis, normal) as indices of X, Y, Z; (first, second, normal) is right-handed.
 PLANES = {17: (0, 1, 2), 18: (2, 0, 1), 19: (1, 2, 0)}
 #: An arc's end may lie off its start radius by this much [m] or this fraction of the radius.
@@ -87,10 +90,33 @@ def _tokens(text: str, error: Any) -> list[tuple[str, str]]:
     return words
 
 
+def _shown(text: str) -> str:
+    """A number as written, shortened when it is too long for a message."""
+    return text if len(text) <= 24 else f"{text[:12]}…{text[-6:]} ({len(text)} characters)"
+
+
+def _unsupported(letter: str, shown: str) -> str:
+    """The message for an unsupported G or M code, listing the supported ones."""
+    codes = sorted(_G_GROUPS if letter == "G" else _M_NOTES)
+    return f"unsupported {letter}{shown}; supported: " + " ".join(f"{letter}{code}" for code in codes)
+
+
 def _through_gcodeparser(words: list[tuple[str, str]], error: Any) -> list[tuple[str, float]]:
-    """The words as gcodeparser reads the normalized line; raise if any word is lost or changed."""
+    """The words as gcodeparser reads the normalized line; raise if any word is lost or changed.
+
+    Numbers are checked first: a G/M code that is not a supported integer would be truncated by
+    gcodeparser, and an infinite value would reach it as ``inf`` (read as the words I, N, F).
+    """
+    for letter, text in words:
+        value = float(text)
+        if not math.isfinite(value):
+            raise error(f"{letter} = {_shown(text)} must be finite (|value| < 1.8e308), it overflows to {value}")
+        if letter in "GM" and not (value.is_integer() and int(value) in (_G_GROUPS if letter == "G" else _M_NOTES)):
+            raise error(_unsupported(letter, _shown(text)))
     commands = [f"{letter}{int(float(value))}" for letter, value in words if letter in "GM"]
-    params = [f"{letter}{float(value)!r}" for letter, value in words if letter not in "GMN"]
+    # positional, shortest round-trip text: gcodeparser reads the e of 1e-05 as a word E-5
+    params = [f"{letter}{np.format_float_positional(float(value), trim='-')}" for letter, value in words
+              if letter not in "GMN"]
     text = " ".join(commands[:1] + params + commands[1:]) if commands else ""
     parsed: list[tuple[str, float]] = []
     for line in parse_gcode_lines(text):
@@ -126,16 +152,12 @@ def _line_words(words: list[tuple[str, float]], error: Any) -> tuple[dict[str, i
     values: dict[str, float] = {}
     m_words: list[int] = []
     for letter, value in words:
-        if letter == "G":
-            if value != int(value) or int(value) not in _G_GROUPS:
-                raise error(f"unsupported G{value:g}; supported: G0 G1 G2 G3 G17 G18 G19 G20 G21 G90 G91")
+        if letter == "G":  # a supported integer (checked before gcodeparser)
             group = _G_GROUPS[int(value)]
             if group in groups:
                 raise error(f"two {group} words on one line (G{groups[group]} and G{int(value)})")
             groups[group] = int(value)
-        elif letter == "M":
-            if value != int(value) or int(value) not in _M_NOTES:
-                raise error(f"unsupported M{value:g}; supported: " + " ".join(f"M{m}" for m in sorted(_M_NOTES)))
+        elif letter == "M":  # a supported integer (checked before gcodeparser)
             m_words.append(int(value))
         elif letter in _VALUE_WORDS:
             if letter in values:
@@ -186,8 +208,13 @@ def _arc(state: _GcodeState, motion: int, target: Array, values: dict[str, float
         centre = start[plane] + np.array([values.get(words[0], 0.0), values.get(words[1], 0.0)]) * scale
     r0 = float(np.linalg.norm(start[plane] - centre))
     r1 = float(np.linalg.norm(target[plane] - centre))
+    # the radius tolerance exceeds tiny radii, so a zero radius must be refused on its own: the
+    # arc's angle there is undefined and its smallest radius 0 would stop the feed later
+    for end, radius in (("start", r0), ("end", r1)):
+        if radius == 0.0:
+            raise error(f"arc {end} lies on its centre: the {end} radius must be > 0")
     tolerance = max(ARC_RADIUS_TOLERANCE[0], ARC_RADIUS_TOLERANCE[1] * r0)
-    if r0 == 0.0 or abs(r1 - r0) > tolerance:
+    if abs(r1 - r0) > tolerance:
         raise error(f"arc end is {r1 / scale:g} from the centre but the start {r0 / scale:g} (units of the "
                     f"program): they must agree within {tolerance / scale:g}")
     a0 = math.atan2(start[second] - centre[1], start[first] - centre[0])
@@ -216,10 +243,15 @@ def _line(state: _GcodeState, words: list[tuple[str, float]], line: int, error: 
         state.units = "inch" if groups["units"] == 20 else "mm"
     if "distance" in groups:
         state.absolute = groups["distance"] == 90
+    scale = state.scale()  # after G20/G21 of this line
+    for word in _LENGTH_WORDS:
+        if word in values and abs(values[word]) * scale > MAX_COORDINATE:
+            raise error(f"{word}{values[word]:g} is out of range: |{word}| must be ≤ {MAX_COORDINATE / scale:.4g} "
+                        f"{state.units} ({MAX_COORDINATE:g} m)")
     if "F" in values:
         if not values["F"] > 0.0:
             raise error(f"the feed F must be > 0, got F{values['F']:g}")
-        state.feed = feed_in_si(values["F"], state.scale(), line)
+        state.feed = feed_in_si(values["F"], scale, line)
     for word in ("S", "T"):
         if word in values:
             state.notes.append(f"line {line}: {word}{values[word]:g} (no effect on the path)")
