@@ -121,12 +121,61 @@ def test_arc_tip_stays_on_the_circle_and_centripetal_limit_holds(program, plane,
     np.testing.assert_allclose(sample.p[:, normal], 0.0, atol=0.0)
     assert np.ptp(sample.p[:, plane[0]]) == pytest.approx(0.020, abs=1e-7)  # the whole circle is swept
     speed = np.linalg.norm(sample.v, axis=1)
-    assert speed.max() <= math.sqrt(0.5 * 0.010) * (1 + 1e-9)  # v²/r ≤ a, below the 0.1 m/s feed
+    # by hand: min(feed 0.1, √(a r / 2) = 0.05, (j r² / 4)^(1/3) = 0.108) m/s, the whole circle cruising at it
+    assert speed.max() == pytest.approx(math.sqrt(0.5 * 0.010 / 2), rel=1e-9)
+    assert np.linalg.norm(sample.a, axis=1).max() <= 0.5 * (1 + 1e-9)  # centripetal and tangential together
     # the velocity is the derivative of the position (central differences)
     h = t[1] - t[0]
     # truncation error of the difference: h²/6 · |p'''|, the tangential jerk (50 m/s³) plus the turning
     # terms 3 v a_t / r + v³/r² (≈ 15 m/s³ here): 100 m/s³ bounds it
     np.testing.assert_allclose((sample.p[2:] - sample.p[:-2]) / (2 * h), sample.v[1:-1], atol=100.0 * h * h / 6)
+
+
+#: Arcs (the last move of each program) with the limits they run under: full circles, a partial
+#: clockwise arc, helices (a rise along the normal) and slight spirals (an end off the start radius
+#: by the tolerance the parser allows: 5 µm on a 0.1 mm arc, as large as the arc's own travel).
+ARCS = {
+    "r 2 mm, F6000": ("G1 X2 F6000\nG3 I-2\n", MotionLimits()),
+    "r 20 mm, F6000": ("G1 X20 F6000\nG3 I-20\n", MotionLimits()),
+    "r 0.5 mm, F600": ("G1 X0.5 F600\nG3 I-0.5\n", MotionLimits()),
+    "r 50 mm, G2 half turn, F12000, soft limits": ("G1 X50 F12000\nG2 X-50 I-50\n",
+                                                    MotionLimits(acceleration=0.5, jerk=5.0)),
+    "helix r 10 mm rise 5 mm, F6000": ("G1 X10 F6000\nG3 I-10 Z5\n", MotionLimits()),
+    "steep helix r 5 mm rise 40 mm, G18": ("G1 X5 F6000\nG18 G2 X5 Z0 I-5 Y40\n", MotionLimits()),
+    "spiral out r 0.1 mm": ("G1 X0.1 F6000\nG3 X0.1049 Y0.0005 I-0.1\n", MotionLimits()),
+    "spiral in r 0.1 mm": ("G1 X0.1 F6000\nG3 X0.0951 Y0.0005 I-0.1\n", MotionLimits()),
+}
+
+
+@pytest.mark.parametrize("name", list(ARCS))
+def test_arc_tip_speed_acceleration_and_jerk_stay_within_the_limits(name):
+    program, limits = ARCS[name]
+    motion = parse_gcode(program).timed(None, limits)
+    piece = motion.pieces[-1]
+    feed = piece.geometry.feed
+    t = np.linspace(piece.start, piece.end, 100001)
+    sample = motion.motion(t)
+    assert np.linalg.norm(sample.v, axis=1).max() <= feed * (1 + 1e-9)
+    assert np.linalg.norm(sample.a, axis=1).max() <= limits.acceleration * (1 + 1e-9)
+    # the tip jerk by central differences of the exact acceleration: a is continuous and piecewise
+    # smooth, so (a(t + h) − a(t − h)) / 2h is the mean of the jerk over [t − h, t + h] and cannot
+    # exceed its largest value; only rounding (≈ 1e-15 |a| / h, below 1e-8 m/s³ here) separates them
+    h = t[1] - t[0]
+    jerk = np.linalg.norm((sample.a[2:] - sample.a[:-2]) / (2 * h), axis=1)
+    assert jerk.max() <= limits.jerk * (1 + 1e-9)
+    # the tip stays on the arc (helix, spiral): the move ends where programmed, at rest
+    end = motion.motion(piece.end)
+    np.testing.assert_allclose(end.p, piece.geometry.at(np.ones(1)).p[0], atol=1e-15)
+    np.testing.assert_allclose(end.v, 0.0, atol=1e-15)
+
+
+def test_small_arc_speed_is_capped_by_the_jerk_of_turning():
+    # r = 2 mm at F6000 (0.1 m/s): the turning jerk v³/r² alone would be 250 m/s³; the cap
+    # v ≤ (j r² / 4)^(1/3) = (50 · 4e-6 / 4)^(1/3) = 0.036840 m/s (< √(a r / 2) = 0.0447 m/s) is cruised
+    motion = parse_gcode("G1 X2 F6000\nG3 I-2\n").timed()
+    piece = motion.pieces[1]
+    speed = np.linalg.norm(motion.motion(np.linspace(piece.start, piece.end, 20001)).v, axis=1)
+    assert speed.max() == pytest.approx(0.0368403150, rel=1e-8)
 
 
 def test_motion_limits_and_part_frame_are_checked():

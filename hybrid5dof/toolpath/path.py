@@ -5,7 +5,8 @@ feeds) in the part frame, SI. :meth:`ToolPath.timed` places it in the robot base
 :class:`PartFrame` and gives it a time law (:class:`MotionLimits`): every move is a jerk-limited
 rest-to-rest profile (exact stop at every programmed point, so the tip stays on the programmed
 segments and arcs), the tip never faster than the programmed feed and the axis never turning
-faster than ``angular_speed``.
+faster than ``angular_speed``. On arcs the tip's total acceleration and jerk (the turning terms
+included, see :func:`_arc_caps`) stay within ``acceleration`` and ``jerk`` too.
 """
 
 from __future__ import annotations
@@ -89,13 +90,38 @@ class MotionLimits:
             object.__setattr__(self, name, float(value))  # kept as a Python float, whatever was given
 
 
+def _arc_caps(move: ArcMove, feed: float, limits: MotionLimits) -> tuple[float, float, float]:
+    """Tip speed V, tangential acceleration A and tangential jerk J caps on an arc [m/s, m/s², m/s³].
+
+    On a circle of radius r at speed v, tangential acceleration a_t and tangential jerk j_t the tip has
+    acceleration a_t T + (v²/r) N and jerk (j_t − v³/r²) T + (3 v a_t / r) N. With
+
+        V = min(feed, √(a r / 2), (j r² / 4)^(1/3)),  A = min(a √3/2, j r / (12 V)),  J = j / 2
+
+    and |v| ≤ V, |a_t| ≤ A, |j_t| ≤ J (what the S-curve guarantees, wherever it is) the acceleration
+    is at most √(3/4 + 1/4) a = a and the jerk at most √((1/2 + 1/4)² + (1/4)²) j ≈ 0.79 j.
+
+    A helix (rise h, sweep Δ, length L = √((rΔ)² + h²)) turns less than its circle: each turning term
+    above gains a factor (rΔ / L)² or (rΔ / L)³ ≤ 1, so the smallest radius and the helix length keep
+    the bound. A slight spiral (``radius_change`` d, ε = |d| / L ≤ 1) adds d (ü ρ + 2Δ u̇² T) to the
+    acceleration (at most 1.87 ε a) and d (u⃛ ρ + 6Δ u̇ ü T − 3Δ² u̇³ ρ) to the jerk (at most 1.75 ε j),
+    ρ the radial direction: every cap scaled by 1 / (1 + 2ε) keeps the totals within the limits.
+    """
+    r, a, j = move.smallest_radius, limits.acceleration, limits.jerk
+    scale = 1.0 / (1.0 + 2.0 * abs(move.radius_change) / move.length)  # 1 on circles and helices
+    speed = min(feed, scale * math.sqrt(0.5 * a * r), scale * (0.25 * j * r * r) ** (1.0 / 3.0))
+    acceleration = scale * min(0.5 * math.sqrt(3.0) * a, j * r / (12.0 * speed))
+    return speed, acceleration, scale * 0.5 * j
+
+
 def _move_law(move: Move, limits: MotionLimits) -> SCurve:
     """The S-curve of the move's parameter u ∈ [0, 1]: each limit divided by the travel it scales."""
     feed = limits.rapid_speed if move.rapid else min(move.feed, limits.max_feed)
-    if isinstance(move, ArcMove):  # the centripetal acceleration v²/r stays within the limit too
-        feed = min(feed, math.sqrt(limits.acceleration * move.smallest_radius))
+    tip_acceleration, tip_jerk = limits.acceleration, limits.jerk
+    if isinstance(move, ArcMove):  # the turning terms share the limits with the tangential ones
+        feed, tip_acceleration, tip_jerk = _arc_caps(move, feed, limits)
     speed = acceleration = jerk = math.inf
-    for travel, v, a, j in ((move.length, feed, limits.acceleration, limits.jerk),
+    for travel, v, a, j in ((move.length, feed, tip_acceleration, tip_jerk),
                             (move.turn, limits.angular_speed, limits.angular_acceleration, limits.angular_jerk)):
         if travel > 0.0:
             speed, acceleration, jerk = min(speed, v / travel), min(acceleration, a / travel), min(jerk, j / travel)
