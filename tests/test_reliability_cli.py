@@ -228,3 +228,43 @@ def test_a_missing_core_module_keeps_its_traceback(monkeypatch):
     monkeypatch.setattr(info, "summary", broken)
     with pytest.raises(ModuleNotFoundError):
         main(["info"])
+
+
+@pytest.mark.parametrize(("command", "flag", "value", "parsed"), [
+    (["toolpath", "part.apt"], "--part-origin", "-10,-1000,-1950", "-10,-1000,-1950"),
+    (["toolpath", "part.nc", "--part-origin", "0,0,0"], "--tool-axis", "-1,0,0", "-1,0,0"),
+    (["toolpath", "part.apt", "--part-origin", "0,0,0"], "--cutting-force", "-50,0,200", "-50,0,200"),
+    (["toolpath", "part.apt"], "--part-origin", "-1e1,-1E3,-1.95e3", "-1e1,-1E3,-1.95e3"),
+    (["simulate"], "--initial-offset", "-0.05,0,0,0,0", [-0.05, 0.0, 0.0, 0.0, 0.0]),
+    (["simulate"], "--initial-offset", "-.05,-1e-2,0,0,-0.2", [-0.05, -0.01, 0.0, 0.0, -0.2]),
+])
+def test_number_lists_starting_with_a_minus_sign_are_flag_values(command, flag, value, parsed):
+    from hybrid5dof.cli import build_parser
+
+    parser = build_parser()
+    dest = flag.lstrip("-").replace("-", "_")
+    spaced = parser.parse_args([*command, flag, value])  # once: "expected one argument"
+    assert getattr(spaced, dest) == parsed
+    assert vars(parser.parse_args([*command, f"{flag}={value}"])) == vars(spaced)  # the = form as before
+
+
+def test_a_negative_initial_offset_without_equals_sign_runs(tmp_path, capsys):
+    # the offset is the tracking error at t = 0: |Δq| on φ1 and φ3 (what the = form gives, test_figures)
+    code = main(["simulate", "--duration", "0.05", "--initial-offset", "-0.02,0,0.01,0,0", "--out", str(tmp_path),
+                 "--json", "--no-progress"])
+    assert code == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["max_error"][0] == pytest.approx(0.02) and summary["max_error"][2] == pytest.approx(0.01)
+
+
+def test_a_bad_list_starting_with_a_minus_sign_gets_the_flags_own_error(tmp_path, capsys):
+    with pytest.raises(SystemExit) as refused:  # argparse's usage error, from the flag's type
+        main(["simulate", "--initial-offset", "-0.1,abc", "--out", str(tmp_path)])
+    assert refused.value.code == 2
+    err = capsys.readouterr().err
+    assert "argument --initial-offset: expected comma-separated finite numbers (m or rad), got '-0.1,abc'" in err
+    program = tmp_path / "part.apt"
+    program.write_text("UNITS/MM\nFEDRAT/600\nGOTO/0,0,0\nGOTO/10,0,0\n")
+    assert main(["toolpath", str(program), "--part-origin", "-10,x,5", "--out", str(tmp_path / "x")]) == 2
+    assert "--part-origin needs three comma-separated numbers like 0,-1000,-1950, got '-10,x,5'" in _one_line_error(
+        capsys, "toolpath")

@@ -66,3 +66,38 @@ def test_toolpath_command_refuses_bad_flags(tmp_path, capsys):
     bad.write_text("FEDRAT/100\nGOTO/0,0,0\nCUTTER/6\n")
     assert main(["toolpath", str(bad), "--part-origin", "0,-1400,-1600", "--out", str(tmp_path / "x")]) == 2
     assert "bad.apt, line 3: unknown statement 'CUTTER'" in capsys.readouterr().err
+
+
+def test_number_lists_starting_with_a_minus_sign_are_values(tmp_path, capsys):
+    # "-10,-1400,-1600" once read as an unknown flag: "argument --part-origin: expected one argument"
+    program = tmp_path / "line.nc"
+    program.write_text("G21 G90\nG1 X20 F6000\n")
+    out = tmp_path / "run"
+    code = main(["toolpath", str(program), "--part-origin", "-10,-1400,-1600", "--tool-axis", "-0.2588190,0,0.9659258",
+                 "--cutting-force", "-50,0,200", "--controller", "pd-gravity", "--out", str(out), "--json",
+                 "--no-progress"])
+    assert code == 0, capsys.readouterr().err
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["program"]["part_origin_m"] == pytest.approx([-0.010, -1.4, -1.6], abs=1e-15)  # mm → m
+    assert summary["cutting_load"]["force_N"] == [-50.0, 0.0, 200.0]
+    # the tool axis at the start: the robot's is −(I, J, K) (spindle into the work), 15° from −z towards +x
+    history = History.from_npz(out / "history.npz")
+    np.testing.assert_allclose(np.asarray(history.tool_pose)[0, :3, 2], [0.2588190, 0.0, -0.9659258], atol=1e-6)
+
+
+@pytest.mark.parametrize(("flags", "message"), [
+    (["--part-yaw", "inf"], "--part-yaw must be a finite angle in degrees, got inf"),
+    (["--part-yaw=-inf"], "--part-yaw must be a finite angle in degrees, got -inf"),
+    (["--part-yaw", "nan"], "--part-yaw must be a finite angle in degrees, got nan"),
+    (["--rapid-speed", "-5"], "--rapid-speed must be > 0 (program units per minute), got -5"),
+    (["--rapid-speed", "0"], "--rapid-speed must be > 0 (program units per minute), got 0"),
+    (["--rapid-speed", "inf"], "--rapid-speed must be a finite number > 0 (program units per minute), got inf"),
+    (["--rapid-speed", "nan"], "--rapid-speed must be a finite number > 0 (program units per minute), got nan"),
+])
+def test_part_yaw_and_rapid_speed_are_checked_in_the_users_units(tmp_path, capsys, flags, message):
+    program = tmp_path / "tilt.apt"
+    program.write_text(PROGRAM)
+    assert main(["toolpath", str(program), "--part-origin", "0,-1400,-1600", *flags, "--out", str(tmp_path / "x"),
+                 "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert err.strip() == f"hybrid5dof toolpath: error: {message}"

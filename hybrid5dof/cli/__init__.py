@@ -25,10 +25,12 @@ __all__ = ["build_parser", "main"]
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with negative numbers in scientific notation as values (``--dt -1e-3``), not as flags.
+    """argparse with negative numbers as values, not as flags: ``--dt -1e-3``, ``--part-origin -10,0,5``.
 
-    argparse only takes ``-1`` and ``-0.5`` for numbers; ``-1e-3`` would read as an unknown flag and
-    fail with "expected one argument". Sub-parsers inherit the class (``add_subparsers``).
+    argparse only takes ``-1`` and ``-0.5`` for numbers; ``-1e-3`` or a comma-separated list starting
+    with a minus sign (``--initial-offset -0.05,0,0,0,0``) would read as an unknown flag and fail with
+    "expected one argument". No flag of the CLI looks like that, so every such word is a value; the
+    ``--flag=value`` form works as before. Sub-parsers inherit the class (``add_subparsers``).
     """
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
@@ -36,8 +38,10 @@ class _Parser(argparse.ArgumentParser):
         self._negative_number_matcher = _NEGATIVE_NUMBER
 
 
-#: A negative decimal number, in plain or scientific notation, or −inf.
-_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-inf(inity)?$", re.IGNORECASE)
+#: A negative decimal number (plain or scientific notation, −inf, −nan), alone or first in a
+#: comma-separated list; the list's other items are left to the flag's own check (which names it).
+_NEGATIVE_NUMBER = re.compile(r"^-(?:(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?|inf(?:inity)?|nan)(?:,[^,]*)*$",
+                              re.IGNORECASE)
 
 
 #: Optional dependencies (top-level module → the pyproject extra that installs it).

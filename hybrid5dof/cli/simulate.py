@@ -217,8 +217,7 @@ def add_simulation_flags(parser: argparse.ArgumentParser) -> None:
                         help="first retime the trajectory to the fastest timing within the joint and drive limits")
     parser.add_argument("--initial-offset", type=initial_offset, default=None, metavar="DQ1,..,DQ5",
                         help="start off the path by this joint offset, SI (m for φ1, φ3; rad for φ2, φ4, φ5), "
-                             "added to the reference's q(0), e.g. 0.05,0.1,0.05,0.2,0.2 (a list starting with a "
-                             "minus sign needs '=': --initial-offset=-0.05,0,0,0,0)")
+                             "added to the reference's q(0), e.g. 0.05,0.1,0.05,0.2,0.2 or -0.05,0,0,0,0")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--backend", choices=["pinocchio", "compiled", "auto"], default="pinocchio",
                         help="simulation loop: Pinocchio (reference), the compiled numba kernel (refused for what it "

@@ -57,6 +57,21 @@ def _step(dt: float | None, controller: Any) -> float:
     return dt
 
 
+def _check_flags(args: argparse.Namespace) -> None:
+    """Refuse bad numeric flags in the user's units, before the program is read.
+
+    Raises:
+        InvalidInput: a non-finite ``--part-yaw`` (a cosine of inf would fail without naming it) or a
+            ``--rapid-speed`` that is not a finite number > 0 (MotionLimits would name its SI field).
+    """
+    if not math.isfinite(args.part_yaw):
+        raise InvalidInput(f"--part-yaw must be a finite angle in degrees, got {args.part_yaw:g}")
+    speed = args.rapid_speed
+    if speed is not None and not (math.isfinite(speed) and speed > 0.0):
+        valid = "> 0" if speed <= 0.0 else "a finite number > 0"  # NaN fails both comparisons: the second
+        raise InvalidInput(f"--rapid-speed must be {valid} (program units per minute), got {speed:g}")
+
+
 def build_run(args: argparse.Namespace) -> dict[str, Any]:
     """Parse, place, solve and check: returns the pieces of the run (no simulation yet)."""
     from ..control.registry import build_controller
@@ -68,6 +83,7 @@ def build_run(args: argparse.Namespace) -> dict[str, Any]:
     from ..toolpath import APT_SUFFIXES, UNIT_LENGTHS, MotionLimits, PartFrame, parse_gcode, read_apt, snap_to_direction
     from ..toolpath.snap import MAX_TOLERANCE
 
+    _check_flags(args)
     file = Path(args.file)
     if not file.is_file():
         raise InvalidInput(f"program file {str(file)!r} does not exist")
