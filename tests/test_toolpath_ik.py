@@ -15,7 +15,7 @@ from hybrid5dof.errors import UnreachablePose
 from hybrid5dof.machines.hybrid5dof.paths5x import dome_raster, saddle_normal
 from hybrid5dof.machines.hybrid5dof.toolpath_check import pole_report
 from hybrid5dof.machines.hybrid5dof.toolpath_ik import ToolPathTrajectory
-from hybrid5dof.toolpath import MotionLimits, PartFrame, ProgramError, parse_apt
+from hybrid5dof.toolpath import LinearMove, MotionLimits, PartFrame, ProgramError, ToolPath, parse_apt
 from tests.helpers import assert_no_jump
 
 ORIGIN = np.array([0.0, -1.4, -1.6])
@@ -251,7 +251,7 @@ def test_near_misses_keep_the_branch_and_stay_continuous(robot, exponent, side, 
     assert_no_jump(traj)
 
 
-@pytest.mark.parametrize("miss", [1e-5, 1e-7])
+@pytest.mark.parametrize("miss", [1e-5, 1e-7, 2e-10])
 def test_the_pole_report_finds_the_peak_of_a_miss_far_shorter_than_a_sample(miss):
     """At 1 ms sampling a 1e-7 rad miss's φ4 spike (≈ miss / ω = 0.07 µs) falls between samples."""
     traj = ToolPathTrajectory(parse_apt(_great_circle_program(miss)).timed(PartFrame(ORIGIN)))
@@ -286,3 +286,42 @@ def test_a_brief_upward_axis_is_refused_at_construction_with_its_line():
 def test_psi0_is_checked(psi0, words):
     with pytest.raises(hybrid5dof.InvalidInput, match=words):
         ToolPathTrajectory(parse_apt(PROGRAM).timed(PartFrame(ORIGIN)), psi0=psi0)
+
+
+def test_a_crossing_printed_with_twelve_decimals_is_smooth_and_reported_so():
+    """The line misses the pole by 9e-14 rad (rounding): a crossing; followed exactly ψ would swing by δ/θ."""
+    program = ("MULTAX/ON\nFEDRAT/600\nGOTO/0,0,0,0.236354029830,0.073112869168,0.968912421711\n"
+               "GOTO/20,0,0,-0.327582787503,-0.101333230923,0.939372712847\n")
+    traj = ToolPathTrajectory(parse_apt(program).timed(PartFrame(ORIGIN)))
+    report = pole_report(traj, dt=1e-3)
+    assert report.closest_angle < 1e-12 and report.peak_phi4_speed < 1.0  # carried by φ5: ψ smooth
+    q = traj.joint(traj.times(1e-3)).q
+    assert q[:, 4].min() < 0.0 < q[:, 4].max()
+    t = report.closest_time + np.linspace(-3e-9, 3e-9, 61)  # at the crossing itself, nanoseconds apart
+    assert np.ptp(traj.joint(t).q[:, 3]) < 1e-6
+    assert_no_jump(traj)
+
+
+def test_the_pole_report_ranks_near_misses_by_their_phi4_demand():
+    """210 slow passes 1e-4 rad from the pole, then one fast reorientation 2e-4 rad from it (ω = 1.5 rad/s)."""
+    lines = ["MULTAX/ON", "FEDRAT/60"]
+    tilt = 0.02
+    for k in range(211):  # the axis alternates across the pole along x, just off it in y
+        sign = 1.0 if k % 2 == 0 else -1.0
+        lines.append(f"GOTO/{k % 2},0,0,{sign * math.sin(tilt):.12f},{1e-4:.12f},{math.cos(tilt):.12f}")
+    fast = _great_circle_program(2e-4).splitlines()[2:]  # the reorientation's two GOTOs, tip at 0
+    lines += ["FEDRAT/1000", fast[0].replace("GOTO/0,0,0", "GOTO/0,0,0"), fast[1]]
+    traj = ToolPathTrajectory(parse_apt("\n".join(lines)).timed(PartFrame(ORIGIN)))
+    report = pole_report(traj, dt=1e-3)
+    assert report.peak_phi4_speed == pytest.approx(MotionLimits().angular_speed / math.sin(2e-4), rel=2e-2)
+
+
+def test_arriving_at_the_equator_keeps_its_rates():
+    """A move ending on a horizontal axis: with the tip and axis stopping jerk-limited (1 − u ∝ τ³, τ the
+    time left), a_z ∝ −τ³ and φ5 = π − 2√(−a_z) + …, so |φ̇5| ∝ τ^½ up to the end (not zero)."""
+    move = LinearMove(np.zeros(3), np.array([0.02, 0.0, 0.0]), np.array([0.5, 0.0, -math.sqrt(0.75)]),
+                      np.array([0.0, 1.0, 0.0]), 0.01)
+    traj = ToolPathTrajectory(ToolPath((move,)).timed(PartFrame(ORIGIN)))
+    left = np.array([4e-5, 1e-5])
+    rates = np.abs(traj.joint(traj.duration - left).qd[:, 4])
+    assert rates[1] > 0.0 and rates[0] / rates[1] == pytest.approx(2.0, rel=0.05)  # (4e-5 / 1e-5)^½

@@ -245,3 +245,11 @@ def test_gcode_errors_name_the_line(program, line, words):
 ])
 def test_gcode_numbers_of_any_size_are_read_exactly(program, probe, expected):
     assert probe(parse_gcode(program)) == expected
+
+
+def test_a_full_circle_reached_by_many_increments_stays_a_full_circle():
+    """130 G91 steps of 0.1 inch leave the end ~1e-15 m off the start by rounding: still one full turn."""
+    program = "G20\nG91 G1 F10\n" + "X0.1\n" * 130 + "G90\nG2 X13 Y0 I-1\n"
+    arc = parse_gcode(program).moves[-1]
+    assert isinstance(arc, ArcMove) and arc.sweep == pytest.approx(-2 * math.pi)
+    assert arc.length == pytest.approx(2 * math.pi * 0.0254, rel=1e-9)

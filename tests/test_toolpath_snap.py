@@ -122,4 +122,26 @@ def test_cli_pole_tolerance(tmp_path, capsys):
     assert "split at their closest approach" in (out / "summary.txt").read_text()
     assert main(["toolpath", str(program), "--part-origin", "0,0,0", "--pole-tolerance", "10",
                  "--out", str(tmp_path / "x")]) == 2
-    assert "--pole-tolerance must lie in [0, 5.73] degrees, got 10.0" in capsys.readouterr().err
+    assert "--pole-tolerance must lie in [0, 5.72958] degrees, got 10.0" in capsys.readouterr().err
+
+
+def test_a_reorientation_between_two_axes_led_onto_the_pole_is_dropped_with_a_note(tmp_path, capsys):
+    program = tmp_path / "reorient.apt"
+    program.write_text("MULTAX/ON\nFEDRAT/600\nGOTO/0,0,0,0.0001,0,1\nGOTO/10,0,0,0.0001,0,1\n"
+                       "GOTO/10,0,0,0,0.0001,1\nGOTO/20,0,0,0.3,0,0.95393920141694566\nFINI\n")
+    result = snap_to_direction(parse_apt(program.read_text()), DOWN, 1e-3)
+    assert len(result.path.moves) == 2 and "line 5: no motion left" in result.path.notes[-1]
+    assert result.snapped == 3
+    code = main(["toolpath", str(program), "--part-origin", "0,-1400,-1600", "--pole-tolerance", "0.1",
+                 "--out", str(tmp_path / "run"), "--json", "--no-progress"])
+    assert code == 0, capsys.readouterr().err
+
+
+def test_the_largest_tolerance_is_accepted_and_a_bad_direction_refused(tmp_path, capsys):
+    program = tmp_path / "near.apt"
+    program.write_text(_near_miss(1e-4))
+    assert main(["toolpath", str(program), "--part-origin", "0,-1400,-1600", "--pole-tolerance",
+                 repr(math.degrees(0.1)), "--out", str(tmp_path / "run"), "--no-progress"]) == 0
+    for direction in ((0.0, 0.0, -1.0, 0.0), "abc"):
+        with pytest.raises(InvalidInput, match="pole direction"):
+            snap_to_direction(parse_apt(_near_miss(1e-4)), direction, 1e-3)

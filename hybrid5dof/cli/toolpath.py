@@ -42,7 +42,8 @@ def triple(text: str, flag: str) -> tuple[float, float, float]:
     except ValueError:
         values = ()
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
-        raise InvalidInput(f"{flag} needs three comma-separated numbers like 0,-1000,-1950, got {text!r}")
+        example = {"--tool-axis": "0,0,1", "--cutting-force": "0,50,-200"}.get(flag, "0,-1000,-1950")
+        raise InvalidInput(f"{flag} needs three comma-separated numbers like {example}, got {text!r}")
     return values[0], values[1], values[2]
 
 
@@ -101,9 +102,10 @@ def build_run(args: argparse.Namespace) -> dict[str, Any]:
     snapped = None
     if args.pole_tolerance:
         if not (math.isfinite(args.pole_tolerance) and 0.0 < args.pole_tolerance <= math.degrees(MAX_TOLERANCE)):
-            raise InvalidInput(f"--pole-tolerance must lie in [0, {math.degrees(MAX_TOLERANCE):.3g}] degrees, "
+            raise InvalidInput(f"--pole-tolerance must lie in [0, {math.degrees(MAX_TOLERANCE):.6g}] degrees, "
                                f"got {args.pole_tolerance!r}")
-        snapped = snap_to_direction(program, frame.rotation.T @ POLE_AXIS, math.radians(args.pole_tolerance))
+        tolerance = min(math.radians(args.pole_tolerance), MAX_TOLERANCE)  # the bound itself, not 1 ulp over
+        snapped = snap_to_direction(program, frame.rotation.T @ POLE_AXIS, tolerance)
         program = snapped.path
     limits = MotionLimits(**({} if args.rapid_speed is None else {"rapid_speed": args.rapid_speed * scale / 60.0}))
     robot = load()

@@ -165,7 +165,7 @@ def _line_words(words: list[tuple[str, float]], error: Any) -> tuple[dict[str, i
             values[letter] = value
         else:
             raise error(f"unsupported word {letter}{value:g} (rotary and other axes are not part of a 3-axis "
-                        "program); supported: G, M, X, Y, Z, I, J, R, F, S, T, N")
+                        "program); supported: G, M, X, Y, Z, I, J, K, R, F, S, T, N")
     return groups, values, m_words
 
 
@@ -219,7 +219,9 @@ def _arc(state: _GcodeState, motion: int, target: Array, values: dict[str, float
                     f"program): they must agree within {tolerance / scale:g}")
     a0 = math.atan2(start[second] - centre[1], start[first] - centre[0])
     a1 = math.atan2(target[second] - centre[1], target[first] - centre[0])
-    full = bool(np.allclose(chord, 0.0, atol=1e-15))
+    # a full circle ends where it starts: in the program's digits, not to the last bit (an end reached
+    # by many G91 increments is off by their rounding, ~1e-15 m, and must not become a zero-length arc)
+    full = bool(np.linalg.norm(chord) <= max(1e-12, 1e-9 * r0))
     if motion == 3:
         sweep = 2.0 * math.pi if full else (a1 - a0) % (2.0 * math.pi)
     else:

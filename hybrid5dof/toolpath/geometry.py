@@ -19,6 +19,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from .._checks import as_float_array
 from ..errors import InvalidInput
 
 __all__ = ["ArcMove", "LinearMove", "PathPoint", "unit"]
@@ -51,7 +52,9 @@ def unit(vector: Array, name: str) -> Array:
     Raises:
         InvalidInput: a (nearly) zero vector.
     """
-    v = np.asarray(vector, dtype=float).reshape(3)
+    v = as_float_array(vector, name)
+    if v.shape != (3,):
+        raise InvalidInput(f"{name} must be a 3-vector, got shape {v.shape}: {np.asarray(vector).tolist()!r}")
     norm = float(np.linalg.norm(v))
     if not math.isfinite(norm) or norm < 1e-12:
         raise InvalidInput(f"{name} must be a non-zero finite vector, got {v.tolist()}")

@@ -65,9 +65,11 @@ def by_piece(index: NDArray[np.intp]) -> Iterator[tuple[int, NDArray[np.intp]]]:
     One sort for all pieces (O(N log N)); a boolean mask per piece costs O(N × pieces), which made long
     programs quadratic.
     """
+    if index.size == 0:
+        return
     order = np.argsort(index, kind="stable")
     ordered = index[order]
-    starts = np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]]) if ordered.size else np.zeros(0, dtype=np.intp)
+    starts = np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]])
     ends = np.r_[starts[1:], ordered.size]
     for start, end in zip(starts.tolist(), ends.tolist(), strict=True):
         yield int(ordered[start]), order[start:end]

@@ -86,36 +86,39 @@ def snap_to_direction(path: ToolPath, direction: Array, tolerance: float) -> Sna
     if not 0.0 <= tolerance <= MAX_TOLERANCE:
         raise InvalidInput(f"the pole tolerance must lie in [0, {MAX_TOLERANCE}] rad "
                            f"(0 to {math.degrees(MAX_TOLERANCE):.3g}°), got {tolerance!r}")
-    d = unit(np.asarray(direction, dtype=float), "the pole direction")
+    d = unit(direction, "the pole direction")
     if tolerance == 0.0:
         return Snapped(path, 0, 0, 0.0)
     moves: list[Move] = []
     misses: list[float] = []
-    programmed = [True]  # per point of the new path: a programmed one (False: a split)
+    dropped: list[int] = []
     for move in path.moves:
         if isinstance(move, ArcMove):
             moves.append(replace(move, axis=_snapped(move.axis, d, tolerance)))
-            programmed.append(True)
             continue
         snapped = replace(move, axis_start=_snapped(move.axis_start, d, tolerance),
                           axis_end=_snapped(move.axis_end, d, tolerance))
+        if snapped.length == 0.0 and snapped.turn < SAME_AXIS:  # a reorientation between two snapped axes
+            dropped.append(move.line)
+            continue
         near = _closest(snapped, d)
         if near is None or not SAME_AXIS < near[1] <= tolerance or min(near[0], 1.0 - near[0]) < 1e-9:
             moves.append(snapped)
-            programmed.append(True)
             continue
         u, miss = near
         middle = snapped.at(np.array([u])).p[0]
         moves += [replace(snapped, end=middle, axis_end=d.copy()), replace(snapped, start=middle, axis_start=d.copy())]
-        programmed += [False, True]
         misses.append(miss)
-    new = replace(path, moves=tuple(moves))
-    moved = [_angle(a, b) for a, b in zip(path.axes, new.axes[np.array(programmed)], strict=True)]
+    if not moves:
+        raise InvalidInput(f"with the pole tolerance {tolerance:.3g} rad nothing of {path.name!r} moves: every "
+                           "move only turned the tool axis between axes led onto the pole")
+    moved = [_angle(a, _snapped(a, d, tolerance)) for a in path.axes]
     snapped_points = sum(angle > 0.0 for angle in moved)
-    note = (f"pole tolerance {tolerance:.3g} rad: {snapped_points} programmed axes led onto the pole direction, "
-            f"{len(misses)} moves split at their closest approach")
-    return Snapped(replace(new, notes=(*path.notes, note)), int(snapped_points), len(misses),
-                   max(moved + misses, default=0.0))
+    notes = [f"pole tolerance {tolerance:.3g} rad: {snapped_points} programmed axes led onto the pole direction, "
+             f"{len(misses)} moves split at their closest approach"]
+    notes += [f"line {line}: no motion left once its axes were led onto the pole (dropped)" for line in dropped]
+    new = replace(path, moves=tuple(moves), notes=(*path.notes, *notes))
+    return Snapped(new, int(snapped_points), len(misses), max(moved + misses, default=0.0))
 
 
 def _snapped(axis: Array, d: Array, tolerance: float) -> Array:

@@ -112,7 +112,7 @@ class Trajectory:
             raise InvalidInput(f"dt must be > 0 s, got {step!r}")
         count = int(np.floor(self.duration / step + 1e-9))
         # the callers sample q, q̇, q̈ and more at every time: refuse a grid that cannot fit first
-        check_memory(8.0 * (1 + 8 * self.nq) * (count + 2), f"sampling {self.name!r} ({self.duration:g} s) every "
+        check_memory(self._bytes_per_sample() * (count + 2), f"sampling {self.name!r} ({self.duration:g} s) every "
                      f"dt = {step:g} s ({count + 1:,} samples)", "use a larger dt")
         grid = np.arange(count + 1, dtype=float) * step
         if self.duration - grid[-1] > 1e-9 * max(step, self.duration):
@@ -120,6 +120,10 @@ class Trajectory:
         else:
             grid[-1] = self.duration
         return grid
+
+    def _bytes_per_sample(self) -> float:
+        """Memory [B] the callers of :meth:`times` use per sample: the time, q, q̇, q̈ and more."""
+        return 8.0 * (1 + 8 * self.nq)
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r}, duration={self.duration:g} s, nq={self.nq})"

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import minimize_scalar
 
-from .tool_axis import angle_from_pole, axis_rates
+from .tool_axis import angle_from_pole
 from .toolpath_plan import POLE
 
 __all__ = ["REFINE_BELOW", "PoleReport", "pole_report"]
@@ -71,7 +71,9 @@ def pole_report(trajectory: Any, dt: float = 1e-3) -> PoleReport:
 
     The path is sampled every ``dt`` s; then each local minimum of the axis' angle from the pole
     (below :data:`REFINE_BELOW`) is refined: the closest approach by a bounded scalar minimisation
-    between its neighbouring samples, and φ̇4 on a grid of ±10 widths (angle / axis speed) around it.
+    between its neighbouring samples, and φ̇4 on a grid of ±3 widths (angle / axis speed) around it,
+    by central differences of the trajectory's exact φ4 (for a crossing, closer than
+    :data:`~.toolpath_plan.POLE`, the trajectory's own rates: φ5 carries it and ψ is smooth).
     A near miss's φ4 spike lasts about miss / ω, far shorter than ``dt``: sampling alone misses it.
     """
     times = trajectory.times(dt)
@@ -91,14 +93,19 @@ _MAX_REFINED = 200
 
 
 def _refined(trajectory: Any, times: Array, angle: Array) -> Iterator[tuple[Array, Array, Array]]:
-    """(times, angles, |φ̇4|) around each refined closest approach of the sampled path."""
+    """(times, angles, |φ̇4|) around each refined closest approach of the sampled path.
+
+    At most :data:`_MAX_REFINED` minima, those with the largest φ4 demand ω / angle first.
+    """
     if times.size < 2:
         return
     inner = np.flatnonzero((angle[1:-1] < angle[:-2]) & (angle[1:-1] <= angle[2:])) + 1
     ends = [k for k in (0, times.size - 1) if angle[k] <= angle[min(max(k, 1), times.size - 2)]]
     candidates = np.union1d(inner, ends).astype(int)
     candidates = candidates[angle[candidates] < REFINE_BELOW]
-    candidates = candidates[np.argsort(angle[candidates])[:_MAX_REFINED]]
+    rate = np.linalg.norm(trajectory.motion.motion(times[candidates]).axis_rate, axis=1)
+    demand = rate / np.maximum(angle[candidates], 1e-300)
+    candidates = candidates[np.argsort(-demand)[:_MAX_REFINED]]
 
     def angle_at(t: float) -> float:
         return float(angle_from_pole(trajectory.tool_axis(np.array([t])))[0])
@@ -109,22 +116,23 @@ def _refined(trajectory: Any, times: Array, angle: Array) -> Iterator[tuple[Arra
                                options={"xatol": 1e-15 * max(1.0, abs(hi))})
         t_star = float(best.x)
         omega = float(np.linalg.norm(trajectory.motion.motion(np.array([t_star])).axis_rate[0]))
-        width = max(angle_at(t_star), 1e-12) / max(omega, 1e-12)
-        near = np.unique(np.clip(t_star + np.linspace(-10.0, 10.0, 81) * width, lo, hi))
-        yield near, angle_from_pole(trajectory.tool_axis(near)), _phi4_speed(trajectory, near)
+        closest = angle_at(t_star)
+        width = max(closest, 1e-12) / max(omega, 1e-12)
+        near = np.unique(np.clip(t_star + np.linspace(-3.0, 3.0, 25) * width, lo, hi))
+        if closest < POLE:  # a crossing, carried by φ5 (the plan's smooth ψ, the trajectory's own rates)
+            speed = np.abs(trajectory.joint(near).qd[:, 3])
+        else:
+            speed = _phi4_speed(trajectory, near, 1e-3 * width)
+        yield near, angle_from_pole(trajectory.tool_axis(near)), speed
 
 
-def _phi4_speed(trajectory: Any, times: Array) -> Array:
-    """|φ̇4| at ``times``, with ψ̇ by implicit differentiation of the axis wherever the axis is off the pole.
+def _phi4_speed(trajectory: Any, times: Array, step: float) -> Array:
+    """|φ̇4| at ``times`` by central differences (±``step`` [s]) of the trajectory's exact φ4.
 
-    The trajectory's own rates come from a stencil over ±1e-4 rad of axis travel within 1e-6 rad of
-    the pole (right for a crossing, where ψ is smooth); a nearer miss swings ψ within that span, and
-    the stencil returns the swing's average. Off the pole the implicit derivative is exact (its
-    rounding grows only as 1/angle where the axis heads for the pole, i.e. at a crossing).
+    q is the closed form at every t, so this is what the trajectory asks of φ4. Its own rates come
+    from a stencil over ±1e-4 rad of axis travel within 1e-6 rad of the pole (right for a crossing,
+    where ψ is smooth), which averages a nearer miss's swing; the differences follow the swing.
     """
-    sample, motion = trajectory.joint(times), trajectory.motion.motion(times)
-    psi, phi5 = sample.q[:, 1] + sample.q[:, 3], sample.q[:, 4]
-    psi_d = axis_rates(psi, phi5, motion.axis_rate, motion.axis_acc)[0]
-    exact = np.abs(psi_d - sample.qd[:, 1])
-    off_pole = (angle_from_pole(motion.axis) > 10.0 * POLE) & np.isfinite(exact)
-    return np.where(off_pole, np.maximum(exact, np.abs(sample.qd[:, 3])), np.abs(sample.qd[:, 3]))
+    step = max(step, 1e-15 * max(1.0, float(np.max(np.abs(times)))))
+    ahead, behind = trajectory.joint(times + step).q[:, 3], trajectory.joint(times - step).q[:, 3]
+    return np.maximum(np.abs(ahead - behind) / (2.0 * step), np.abs(trajectory.joint(times).qd[:, 3]))

@@ -6,10 +6,10 @@ continuous branch planned by :mod:`.toolpath_plan` (no branch flips, φ4 and φ5
 
 **Accuracy: analytic.** q(t) is the closed form at every queried t (not interpolated); q̇, q̈ are
 the exact rates of the position joints (SPEC §4 differentiated) and of (ψ, φ5) by implicit
-differentiation of the axis. Within :data:`NEAR_POLE` of the pole or of the equator (a horizontal
-axis, φ5 = ±π, where ∂a/∂ψ ∥ ∂a/∂φ5), where that differentiation is ill-conditioned, the rates of
-ψ and φ5 come from a cubic through four closed-form samples of the path parameter 1e-4 rad of axis
-travel away (error O(h²) relative on q̈). Every batch of samples is
+differentiation of the axis. Within :data:`NEAR_POLE` of the pole, where that differentiation is
+ill-conditioned, and on the equator (within 1e-9 rad of a horizontal axis, φ5 = ±π, where ∂a/∂ψ ∥ ∂a/∂φ5),
+the rates of ψ and φ5 come from a cubic through four closed-form samples of the path parameter
+1e-4 rad of axis travel away (error O(h²) relative on q̈). Every batch of samples is
 checked by the closed-form FK: tip within 1e-9 m, axis within 1e-9 rad, or an internal error is raised.
 
 At a pole departure from rest where ψ must change (the previous ψ is not the departure limit), a
@@ -47,6 +47,8 @@ NEAR_POLE = 1e-6
 FK_TOLERANCE = 1e-9
 _STENCIL_TRAVEL = 1e-4  # rad of axis travel between stencil points
 _UPWARD_SLACK = 1e-12  # a_z may exceed 0 by rounding only
+_ON_EQUATOR = 1e-9  # |π − |φ5|| [rad] below which the axis counts as on the equator (the solve is singular)
+_CROSSING_ZONE = 1e-4  # rad from the pole: where a crossing's axis is led exactly through it
 _MAX_PSI0 = 100.0  # rad: a few turns either way; far beyond, the angles lose the digits the FK check needs
 # quintic rest-to-rest: peak speed 15/8 Δ/T, peak acceleration 10/√3 Δ/T²
 _QUINTIC_SPEED, _QUINTIC_ACCEL = 1.875, 10.0 / math.sqrt(3.0)
@@ -199,10 +201,51 @@ class ToolPathTrajectory(Trajectory):
             cost = np.abs(psi - ref_psi) + np.abs(phi5 - ref_phi5)
             better = cost < best_cost
             best_psi[better], best_phi5[better], best_cost[better] = psi[better], phi5[better], cost[better]
-        pole = angle_from_pole(axis) < POLE
+        angle = angle_from_pole(axis)
+        pole = angle < POLE
         best_psi[pole] = ref_psi[pole]  # undetermined there: the plan's continuous value
         best_phi5[pole] = unwrap_near(0.0, ref_phi5[pole])
+        if plan.crossings:
+            self._through_the_pole(plan, u, axis, angle, ref_psi, ref_phi5, best_psi, best_phi5)
         return best_psi, best_phi5
+
+    @staticmethod
+    def _through_the_pole(plan: PiecePlan, u: Array, axis: Array, angle: Array, ref_psi: Array, ref_phi5: Array,
+                          psi: Array, phi5: Array) -> None:
+        """Near a crossing, (ψ, φ5) of the axis moved onto a line exactly through the pole (in place).
+
+        The plan crosses where its grid lands within POLE of the pole; the line itself may miss it by
+        δ < POLE, and followed exactly ψ would swing by δ/θ (up to 1 rad) in θ/ω seconds. Subtracting
+        the horizontal part b_c the axis has at the grid's pole sample leads it through the pole; the
+        axis moves by |b_c| < POLE (inside the FK check), and ψ is smooth. Blended back into the closed
+        form between 1e-5 and 1e-4 rad from the pole, where the two differ by ≤ POLE / θ.
+        """
+        for u_c, speed, bx, by, dbx, dby in plan.crossings:
+            near = (angle < _CROSSING_ZONE) & (np.abs(u - u_c) * speed <= 2.0 * _CROSSING_ZONE)
+            if not np.any(near):
+                continue
+            moved = axis[near].copy()
+            moved[:, 0] -= bx
+            moved[:, 1] -= by
+            # where the moved horizontal part is tiny its azimuth is rounding: take the line through the
+            # pole itself, (u − u_c) b'(u_c) (off the true one by b'' Δu²/2, far below POLE)
+            tiny = np.hypot(moved[:, 0], moved[:, 1]) < 1e-8
+            du = u[near][tiny] - u_c
+            moved[tiny, 0], moved[tiny, 1] = du * dbx, du * dby
+            moved /= np.linalg.norm(moved, axis=1)[:, None]
+            best, cost = np.empty((2, int(near.sum()))), np.full(int(near.sum()), np.inf)
+            for s in (1.0, -1.0):
+                c_psi, c_phi5 = branch_angles(moved, s)
+                c_psi, c_phi5 = unwrap_near(c_psi, ref_psi[near]), unwrap_near(c_phi5, ref_phi5[near])
+                c_cost = np.abs(c_psi - ref_psi[near]) + np.abs(c_phi5 - ref_phi5[near])
+                better = c_cost < cost
+                best[0, better], best[1, better], cost[better] = c_psi[better], c_phi5[better], c_cost[better]
+            on_pole = angle_from_pole(moved) == 0.0  # u = u_c itself: ψ undetermined, the plan's
+            best[0, on_pole] = ref_psi[near][on_pole]
+            x = np.clip((np.log10(np.maximum(angle[near], 1e-300)) + 5.0), 0.0, 1.0)  # 0 below 1e-5, 1 at 1e-4
+            w = x * x * (3.0 - 2.0 * x)
+            psi[near] = best[0] + w * (psi[near] - best[0])
+            phi5[near] = best[1] + w * (phi5[near] - best[1])
 
     def _stencil(self, k: int, u: Array) -> tuple[Array, Array, Array, Array, Array]:
         """ψ, Ψ', Ψ'', Φ5', Φ5'' at parameters ``u`` (M,) from cubics through four closed-form samples each.
@@ -246,10 +289,13 @@ class ToolPathTrajectory(Trajectory):
                 psi[rows], phi5[rows] = self._closed_form(plan, u[rows], axis)
                 rates = axis_rates(psi[rows], phi5[rows], sample.axis_rate[rows], sample.axis_acc[rows])
                 psi_d[rows], phi5_d[rows], psi_dd[rows], phi5_dd[rows] = rates
-                # the closed-form rates are ill-conditioned at the pole and at the equator (φ5 = ±π, a
-                # horizontal axis, where ∂a/∂ψ ∥ ∂a/∂φ5): a stencil of closed-form samples there
-                equator = np.abs(math.pi - np.abs(np.angle(np.exp(1j * phi5[rows])))) < NEAR_POLE
-                near = rows[(angle_from_pole(axis) < NEAR_POLE) | equator]
+                # the closed-form rates are ill-conditioned near the pole (a stencil of closed-form
+                # samples there) and singular exactly on the equator (φ5 = ±π, a horizontal axis, where
+                # ∂a/∂ψ ∥ ∂a/∂φ5: NaN); next to the equator they are exact, however large
+                equator = np.abs(math.pi - np.abs(np.angle(np.exp(1j * phi5[rows])))) < _ON_EQUATOR
+                singular = equator | ~(np.isfinite(psi_d[rows]) & np.isfinite(phi5_d[rows])
+                                       & np.isfinite(psi_dd[rows]) & np.isfinite(phi5_dd[rows]))
+                near = rows[(angle_from_pole(axis) < NEAR_POLE) | singular]
                 if near.size:
                     value, d1, d2, f1, f2 = self._stencil(int(k), u[near])
                     at_pole = angle_from_pole(sample.axis[near]) < POLE
@@ -284,6 +330,11 @@ class ToolPathTrajectory(Trajectory):
             raise Hybrid5dofError(
                 f"internal check failed: at t = {times[worst]:.9g} s the FK of q = {q[worst].tolist()} misses the "
                 f"tool path by {tip[worst]:.3g} m (tip) and {axis[worst]:.3g} rad (axis); please report this")
+
+    def _bytes_per_sample(self) -> float:
+        """A tool-path sample also holds the tool motion, both branches and the FK check: ≈ 3× a joint one
+        (measured: 672 B per sample for ``joint()``, 780 B for ``pole_report``)."""
+        return 3.0 * super()._bytes_per_sample()
 
     # -- task-space views ----------------------------------------------------------------------
     def task(self, t: Any) -> TaskSample:

@@ -60,6 +60,8 @@ class PiecePlan:
         turn: ψ change of a ``"spin"`` piece [rad].
         phi4: for a ``"hold"`` piece moving the tip with the axis at the pole, the φ4 held [rad]
             (ψ = φ2 + φ4 follows φ2 there: φ4 does not move); ``None`` holds ψ.
+        crossings: ``(u, |da/du|, a_x, a_y, a'_x, a'_y)`` of each grid sample on the pole inside a
+            ``"path"`` piece: the axis' horizontal part there (below POLE) and its u-derivative.
     """
 
     kind: str
@@ -72,6 +74,7 @@ class PiecePlan:
     phi5: Array | None = None
     turn: float = 0.0
     phi4: float | None = None
+    crossings: tuple[tuple[float, ...], ...] = ()
 
 
 def _axes(piece: Piece, u: Array) -> tuple[Array, Array]:
@@ -171,9 +174,21 @@ def plan_piece(piece: Piece, psi_prev: float, phi5_prev: float, samples: int = 3
         split = jumps & spacing
         if not np.any(split):
             return PiecePlan("path", float(filled[0]), float(filled[-1]), float(phi5[0]), float(phi5[-1]),
-                             u, filled, phi5)
+                             u, filled, phi5, crossings=_crossings(piece, u, psi))
         u = np.sort(np.concatenate([u, 0.5 * (u[:-1][split] + u[1:][split])]))
-    return PiecePlan("path", float(filled[0]), float(filled[-1]), float(phi5[0]), float(phi5[-1]), u, filled, phi5)
+    return PiecePlan("path", float(filled[0]), float(filled[-1]), float(phi5[0]), float(phi5[-1]), u, filled, phi5,
+                     crossings=_crossings(piece, u, psi))
+
+
+def _crossings(piece: Piece, u: Array, psi: Array) -> tuple[tuple[float, ...], ...]:
+    """``(u, |da/du|, a_x, a_y, a'_x, a'_y)`` of the grid samples on the pole (ψ NaN in the walk)."""
+    at = u[np.isnan(psi)]
+    if at.size == 0:
+        return ()
+    axis, daxis = _axes(piece, at)
+    speed = np.linalg.norm(daxis, axis=1)
+    return tuple(zip(at.tolist(), speed.tolist(), axis[:, 0].tolist(), axis[:, 1].tolist(), daxis[:, 0].tolist(),
+                     daxis[:, 1].tolist(), strict=True))
 
 
 def entry_at_pole(piece: Piece) -> tuple[bool, Array | None]:
