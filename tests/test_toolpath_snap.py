@@ -118,7 +118,8 @@ def test_cli_pole_tolerance(tmp_path, capsys):
     summary = json.loads(capsys.readouterr().out)
     assert summary["pole_tolerance"]["moves_split"] == 1
     assert summary["pole_tolerance"]["largest_axis_change_rad"] == pytest.approx(1e-4, rel=1e-6)
-    assert summary["pole"]["ratio"] <= 1.0 and summary["program"]["moves"] == 2
+    assert summary["pole"]["ratio"] <= 1.0 and summary["program"]["moves"] == 1  # as programmed
+    assert summary["program"]["moves_run"] == 2  # the split one
     assert "split at their closest approach" in (out / "summary.txt").read_text()
     assert main(["toolpath", str(program), "--part-origin", "0,0,0", "--pole-tolerance", "10",
                  "--out", str(tmp_path / "x")]) == 2

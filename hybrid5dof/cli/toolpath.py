@@ -99,13 +99,14 @@ def build_run(args: argparse.Namespace) -> dict[str, Any]:
     yaw = math.radians(args.part_yaw)
     rotation = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0], [0, 0, 1.0]])
     frame = PartFrame(np.array(triple(args.part_origin, "--part-origin")) * scale, rotation)
-    snapped = None
+    snapped, programmed = None, len(program.moves)
     if args.pole_tolerance:
         if not (math.isfinite(args.pole_tolerance) and 0.0 < args.pole_tolerance <= math.degrees(MAX_TOLERANCE)):
             raise InvalidInput(f"--pole-tolerance must lie in [0, {math.degrees(MAX_TOLERANCE):.6g}] degrees, "
                                f"got {args.pole_tolerance!r}")
         tolerance = min(math.radians(args.pole_tolerance), MAX_TOLERANCE)  # the bound itself, not 1 ulp over
         snapped = snap_to_direction(program, frame.rotation.T @ POLE_AXIS, tolerance)
+        programmed = len(program.moves)
         program = snapped.path
     limits = MotionLimits(**({} if args.rapid_speed is None else {"rapid_speed": args.rapid_speed * scale / 60.0}))
     robot = load()
@@ -114,7 +115,8 @@ def build_run(args: argparse.Namespace) -> dict[str, Any]:
                                   kp=args.kp, kd=args.kd)
     dt = _step(args.dt, controller)
     report = check(robot, trajectory, dt=max(dt, 1e-3))
-    return {"program": program, "frame": frame, "robot": robot, "trajectory": trajectory, "controller": controller,
+    return {"program": program, "programmed_moves": programmed, "frame": frame, "robot": robot,
+            "trajectory": trajectory, "controller": controller,
             "dt": dt, "feasibility": report, "pole": pole_report(trajectory, max(dt, 1e-3)), "snapped": snapped}
 
 
@@ -141,7 +143,8 @@ def _summary(run: dict[str, Any], history: Any, args: argparse.Namespace) -> tup
     program, frame = run["program"], run["frame"]
     axis_error = tool_axis_error(history, run["trajectory"])
     extra = {
-        "program": {"file": str(args.file), "name": program.name, "units": program.units, "moves": len(program.moves),
+        "program": {"file": str(args.file), "name": program.name, "units": program.units,
+                    "moves": run.get("programmed_moves", len(program.moves)), "moves_run": len(program.moves),
                     "notes": list(program.notes), "part_origin_m": frame.origin.tolist(),
                     "dwells_inserted": {str(k): v for k, v in run["trajectory"].dwells.items()}},
         "rms_tool_axis_error_rad": float(np.sqrt(np.mean(axis_error**2))),
@@ -153,7 +156,7 @@ def _summary(run: dict[str, Any], history: Any, args: argparse.Namespace) -> tup
             "tolerance_deg": args.pole_tolerance, "axes_led_onto_the_pole": run["snapped"].snapped,
             "moves_split": run["snapped"].splits, "largest_axis_change_rad": run["snapped"].largest_change},
     }
-    lines = [f"program {program.name!r} ({args.file}): {len(program.moves)} moves, units {program.units}, "
+    lines = [f"program {program.name!r} ({args.file}): {extra['program']['moves']} moves, units {program.units}, "
              f"part origin {np.round(frame.origin, 6).tolist()} m, {run['trajectory'].duration:.4g} s",
              f"tool axis error RMS / max: {extra['rms_tool_axis_error_rad'] * 1e3:.4g} / "
              f"{extra['max_tool_axis_error_rad'] * 1e3:.4g} mrad", run["pole"].message()]
