@@ -34,6 +34,8 @@ def output_dir(path: str | os.PathLike[str], what: str = "the output directory")
     Raises:
         OutputError: it cannot be created (a file is in the way, no permission, …).
     """
+    if isinstance(path, str) and not path.strip():  # Path("") is the working directory: never meant
+        raise OutputError(f"{what} is an empty name: give a directory, e.g. out/run")
     out = Path(path)
     try:
         out.mkdir(parents=True, exist_ok=True)

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import InfeasibleTrajectory, InvalidInput
+from .errors import InfeasibleTrajectory, InvalidInput, JointLimitViolation
 from .history import History, joint_units
 from .machine import hooks_of
 from .plants import ClosedLoopPlant, Disturbance, DynamicsPlant, SerialPlant, plant_dynamics
@@ -20,7 +20,7 @@ from .robot import Robot
 from .tool_poses import tool_poses
 from .violations import Violation, bound_violations
 
-__all__ = ["build_history", "build_plant", "check_window", "window_violations"]
+__all__ = ["build_history", "build_plant", "check_start", "check_window", "window_violations"]
 
 Array = NDArray[np.float64]
 
@@ -47,6 +47,25 @@ def window_violations(robot: Any, q: Array, times: Array) -> list[Violation]:
                                       not prismatic[j])
     found += hooks_of(robot).limit_violations(q, times, names)
     return sorted(found, key=lambda v: (v.first_time, v.number))
+
+
+def check_start(robot: Any, q: Array, what: str) -> None:
+    """Refuse a start configuration ``q`` (nq,) outside the joint ranges or the machine's valid region.
+
+    Raises:
+        JointLimitViolation: naming the joint, its value and its range (or the machine's reason).
+    """
+    lower, upper = np.asarray(robot.q_lower, dtype=float), np.asarray(robot.q_upper, dtype=float)
+    outside = np.flatnonzero((q < lower - 1e-12) | (q > upper + 1e-12))
+    if outside.size:
+        j = int(outside[0])
+        unit = joint_units(robot.model)[j]
+        raise JointLimitViolation(
+            f"{what} puts joint {robot.joint_names[j]} at {float(q[j]):.6g} {unit}, outside its range "
+            f"[{float(lower[j]):.6g}, {float(upper[j]):.6g}] {unit}; pass allow_limit_violations=True to start there")
+    reason = hooks_of(robot).leaves_valid_region(q)
+    if reason is not None:
+        raise JointLimitViolation(f"{what} is outside the valid region of the {hooks_of(robot).name} machine: {reason}")
 
 
 def check_window(robot: Any, trajectory: Any, q_ref: Array, t: Array, *, allow: bool) -> list[str]:

@@ -20,12 +20,12 @@ from numpy.typing import NDArray
 
 from ._checks import as_finite_float
 from ._memory import check_memory
-from .control.base import Controller
+from .control.base import Controller, as_flag
 from .divergence import first_invalid_row, prefill, region_error, with_partial_history
 from .errors import InvalidInput, SimulationDiverged, SingularConfiguration
 from .history import History
 from .integrators import INTEGRATORS, Recorder, integrate
-from .run_history import build_history, build_plant, check_window
+from .run_history import build_history, build_plant, check_start, check_window
 from .simulation_backend import choose_backend
 from .stage_law import stage_law
 from .step_bounds import STABILITY_BOUNDS, check_step, max_stable_step, step_counts
@@ -160,6 +160,8 @@ def simulate(
         raise InvalidInput(f"dt must be > 0 s, got {dt!r}")
     if integrator not in INTEGRATORS:
         raise InvalidInput(f"integrator must be one of {list(INTEGRATORS)}, got {integrator!r}")
+    closed_loop = as_flag(closed_loop, "closed_loop")  # "no" is not False
+    allow_limit_violations = as_flag(allow_limit_violations, "allow_limit_violations")
     if robot.nq != robot.nv:
         raise InvalidInput(f"simulate needs nq == nv (no quaternion or continuous joints), got nq={robot.nq}, "
                            f"nv={robot.nv}")
@@ -197,7 +199,7 @@ def simulate(
         raise InvalidInput(f"disturbance must be callable(t, q, v) -> tau_ext, got {disturbance!r}")
 
     compiled, backend_note = choose_backend(backend, robot, plant, controller, closed_loop=closed_loop,
-                                            disturbance=disturbance)
+                                            disturbance=disturbance, integrator=integrator)
     rk4 = integrator == "rk4"
     stride = 2 if rk4 else 1
     ref_times: Array = np.arange(stride * n_steps + 1, dtype=float) * (dt / stride)
@@ -211,6 +213,9 @@ def simulate(
     q_start = q_ref[0].copy() if q0 is None else robot.check_q(q0, "q0")
     if initial_offset is not None:
         q_start = q_start + robot.check_v(initial_offset, "initial_offset")
+    if not allow_limit_violations:  # the start is held to the limits like the reference
+        check_start(robot, q_start, "q0 + initial_offset" if q0 is not None and initial_offset is not None
+                    else "q0" if q0 is not None else "the start (the reference's q(0) + initial_offset)")
     v_start = qd_ref[0].copy() if v0 is None else robot.check_v(v0, "v0")
     model = build_plant(robot, plant, closed_loop, disturbance) if compiled is None else None
     controller.reset()

@@ -19,7 +19,7 @@ BACKENDS = ("pinocchio", "compiled", "auto")
 
 
 def choose_backend(backend: str, robot: Any, plant: Any, controller: Any, *, closed_loop: bool,
-                   disturbance: Any) -> tuple[Any, str]:
+                   disturbance: Any, integrator: str = "rk4") -> tuple[Any, str]:
     """(the compiled backend object or ``None`` for Pinocchio, a note for the History's metadata).
 
     Raises:
@@ -34,7 +34,8 @@ def choose_backend(backend: str, robot: Any, plant: Any, controller: Any, *, clo
     if compiled is None:
         reason = f"the robot {getattr(robot, 'name', '')!r} has no compiled backend (its machine hooks offer none)"
     else:
-        reason = compiled.why_not(robot, plant, controller, closed_loop=closed_loop, disturbance=disturbance)
+        reason = compiled.why_not(robot, plant, controller, closed_loop=closed_loop, disturbance=disturbance,
+                                  integrator=integrator)
     if reason is None:
         return compiled, "compiled"
     if backend == "compiled":

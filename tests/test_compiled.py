@@ -169,6 +169,14 @@ def test_compiled_refuses_what_it_does_not_support(robots, trajectory):
         hybrid5dof.simulate(robot, trajectory, Custom(robot), duration=0.01, backend="compiled")
     with pytest.raises(InvalidInput, match="backend must be one of"):
         hybrid5dof.simulate(robot, trajectory, ComputedTorque(robot), duration=0.01, backend="numba")
+    # the kernel steps the closed loop in φ, the Pinocchio path in the tree: first-order steps differ by O(dt)
+    euler = {"duration": 0.05, "closed_loop": True, "integrator": "semi-implicit-euler"}
+    with pytest.raises(InvalidInput, match="closed-loop machine with semi-implicit Euler"):
+        hybrid5dof.simulate(robot, trajectory, ComputedTorque(robot), backend="compiled", **euler)
+    auto = hybrid5dof.simulate(robot, trajectory, ComputedTorque(robot), backend="auto", **euler)
+    assert "semi-implicit Euler" in auto.metadata["backend"] and auto.metadata["backend"].startswith("pinocchio")
+    with pytest.raises(InvalidInput, match="closed-loop machine with semi-implicit Euler"):
+        simulate_batch(robot, trajectory, ComputedTorque(robot), 1e-3, plants=[hybrid5dof.REFERENCE], **euler)
 
 
 def test_a_model_edited_behind_its_params_is_refused(trajectory):
@@ -226,6 +234,14 @@ def test_batch_metrics_without_histories_equal_the_history_summaries(robots, tra
 
 
 def test_batch_refuses_bad_plants(robots, trajectory):
+    robot = robots["reference"]
+    for threshold in (0.0, -1.0):  # once every plant "diverged" at the first step
+        with pytest.raises(InvalidInput, match="divergence_threshold must be > 0"):
+            simulate_batch(robot, trajectory, ComputedTorque(robot), 1e-3, plants=[hybrid5dof.REFERENCE],
+                           duration=0.01, divergence_threshold=threshold)
+    with pytest.raises(InvalidInput, match="rotors have no place"):  # as simulate: once run without the rotors
+        simulate_batch(robot, trajectory, IndependentJointPID(robot), 1e-4, plants=[hybrid5dof.REFERENCE],
+                       duration=0.01, closed_loop=True)
     with pytest.raises(InvalidInput, match="plants"):
         simulate_batch(robots["reference"], trajectory, ComputedTorque(robots["reference"]), plants=[])
     with pytest.raises(InvalidInput, match=r"plants\[1\]"):

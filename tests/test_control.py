@@ -231,6 +231,8 @@ def test_joint_pid_starts_bumplessly_and_reflects_the_rotor(robot) -> None:
     ("make", "match"),
     [
         (lambda r: ComputedTorque(r, kp=-1.0), r"kp\[0\] = -1.0 is invalid: gains must be finite and > 0"),
+        (lambda r: ComputedTorque(r, kp=True), r"kp must be a number or a sequence of 5 numbers, got True"),
+        (lambda r: ComputedTorque(r, kd="10"), r"kd must be a number or a sequence of 5 numbers, got '10'"),
         (lambda r: ComputedTorque(r, kd=[1.0, 2.0]), r"kd must be a scalar or have shape \(5,\).*got shape \(2,\)"),
         (lambda r: ComputedTorque(r, kp=[25, 25, math.nan, 25, 25]), r"kp\[2\] = nan is invalid"),
         (lambda r: ComputedTorque(r, kp="stiff"), r"kp must be a number or a sequence of 5 numbers, got 'stiff'"),

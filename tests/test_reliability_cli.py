@@ -9,6 +9,7 @@ notation as flag values) and the CLI's own safety nets (OSError, MemoryError, si
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -268,3 +269,17 @@ def test_a_bad_list_starting_with_a_minus_sign_gets_the_flags_own_error(tmp_path
     assert main(["toolpath", str(program), "--part-origin", "-10,x,5", "--out", str(tmp_path / "x")]) == 2
     assert "--part-origin needs three comma-separated numbers like 0,-1000,-1950, got '-10,x,5'" in _one_line_error(
         capsys, "toolpath")
+
+
+@pytest.mark.parametrize(("argv", "words"), [
+    (["simulate", "--out", "", "--duration", "0.01", "--no-progress"], "--out is an empty name"),
+    (["size", "--dt", "100"], r"--dt 100 s leaves 1 samples .* needs ≥ 100 \(--dt ≤ 0.12 s\)"),
+    (["retime", "--grid", "100000000"], r"--grid must lie in \[10, 100000\] path points"),
+    (["simulate", "--initial-offset", "10,0,0,0,0", "--duration", "0.01", "--no-progress"],
+     r"puts joint phi1 at 9.95 m, outside its range \[-0.2, 1.8\] m"),
+])
+def test_values_that_would_give_meaningless_runs_are_refused(tmp_path, capsys, argv, words):
+    if "--out" not in argv and argv[0] != "size":
+        argv = [*argv, "--out", str(tmp_path / "x")]
+    assert main(argv) == 2
+    assert re.search(words, _one_line_error(capsys, argv[0]))

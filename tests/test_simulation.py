@@ -207,6 +207,11 @@ def test_divergence_raises_naming_time_and_joint(robot):
         ({"disturbance": 3.0}, r"disturbance must be callable"),
         ({"disturbance": lambda t, q, v: np.zeros(3)}, r"disturbance\(t, q, v\) must return shape \(5,\)"),
         ({"divergence_threshold": -1.0}, r"divergence_threshold must be > 0"),
+        ({"closed_loop": "no"}, r"closed_loop must be True or False, got 'no'"),  # once ran the closed loop
+        ({"allow_limit_violations": "no"}, r"allow_limit_violations must be True or False"),
+        # the start is held to the limits like the reference (it once ran from φ1 = 5 m)
+        ({"q0": [5.0, 0.0, 0.5, 0.0, 0.0]}, r"q0 puts joint phi1 at 5 m, outside its range \[-0.2, 1.8\] m"),
+        ({"initial_offset": [0.0, 0.0, -1.0, 0.0, 0.0]}, r"the start .*puts joint phi3 at -0.\d+ m, outside its range"),
     ],
 )
 def test_bad_arguments_are_rejected(robot, kwargs, message):
@@ -214,6 +219,12 @@ def test_bad_arguments_are_rejected(robot, kwargs, message):
     dt = options.pop("dt")
     with pytest.raises(InvalidInput, match=message):
         simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), dt, **options)
+
+
+def test_a_start_outside_the_limits_runs_when_allowed(robot):
+    history = simulate(robot, trajectory.saddle(), control.ComputedTorque(robot), 1e-3, duration=0.02,
+                       initial_offset=[0.0, 0.0, -1.0, 0.0, 0.0], allow_limit_violations=True)
+    assert history.q[0, 2] < 0.0
 
 
 def test_plant_with_other_joints_is_rejected(robot):

@@ -113,6 +113,9 @@ def test_times_grid():
     np.testing.assert_allclose(np.diff(t), 1e-3, atol=1e-12)
     odd = traj.quintic([0.0], [1.0], 1.05).times(0.1)
     assert odd[-1] == 1.05 and odd[-2] == pytest.approx(1.0)
+    for step in (5.0, 12.0, 100.0, 1e300):  # a step beyond the duration keeps t = 0 (it was replaced by the end)
+        grid = traj.saddle().times(step)
+        assert grid[0] == 0.0 and grid[-1] == 12.0 and np.all(np.diff(grid) > 0.0)
 
 
 # -- joint-space moves -----------------------------------------------------------------------

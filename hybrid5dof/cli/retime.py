@@ -24,6 +24,9 @@ from ._report import print_report
 __all__ = ["plot_limits", "register", "run"]
 
 
+#: Largest TOPP-RA path grid accepted (1000 is the default; 40 000 took 10 s and 0.4 GB here).
+_MAX_GRID = 100_000
+
 def plot_limits(times: Any, profiles: dict[str, Any], retimed: Any, path: Path) -> Path:
     """PNG: the worst ratio of each limit kind along the retimed motion, and the path speed ṡ(s)."""
     import matplotlib
@@ -63,8 +66,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     from ..machines.hybrid5dof.serial import load
     from ..retime import save_retimed
 
-    if args.grid < 10:
-        raise InvalidInput(f"--grid must be ≥ 10 path points, got {args.grid!r}")
+    if not 10 <= args.grid <= _MAX_GRID:  # TOPP-RA's cost and memory grow with the grid (40 000: 10 s, 0.4 GB)
+        raise InvalidInput(f"--grid must lie in [10, {_MAX_GRID}] path points, got {args.grid!r}")
     out = None if args.out is None else prepare_output_dir(args.out)
     params = load().params
     assert params is not None

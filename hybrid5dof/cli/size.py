@@ -18,6 +18,9 @@ from ._report import print_report
 __all__ = ["register", "run"]
 
 
+_MIN_SAMPLES = 100
+
+
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Size the drives for ``args.trajectory`` (retimed first with ``--retime``); write the PNG to ``--out``."""
     from ..machines.hybrid5dof.scenarios import build_trajectory
@@ -33,6 +36,10 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         from ..machines.hybrid5dof.retime import retime_machine
 
         trajectory, _ = retime_machine(trajectory, params)
+    if trajectory.duration / args.dt < _MIN_SAMPLES:  # peaks and RMS of a handful of samples are not the path's
+        raise InvalidInput(f"--dt {args.dt:g} s leaves {int(trajectory.duration / args.dt) + 1} samples of the "
+                           f"{trajectory.duration:g} s trajectory; sizing needs ≥ {_MIN_SAMPLES} "
+                           f"(--dt ≤ {trajectory.duration / _MIN_SAMPLES:.3g} s)")
     report, loads = size(trajectory, params, dt=args.dt)
     if args.out is not None:
         out = prepare_output_dir(args.out)

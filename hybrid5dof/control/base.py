@@ -30,6 +30,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from .._checks import as_float_array
 from ..dynamics import fast_vector
 from ..errors import InvalidInput
 from ..trajectory import JointSample
@@ -70,8 +71,8 @@ def as_gain(value: Any, size: int, name: str, *, allow_zero: bool = False) -> Ar
         InvalidInput: wrong shape, non-numeric, NaN/inf or a non-positive (negative) entry.
     """
     try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
+        array = as_float_array(value, name)  # strings, bools and complex numbers refused
+    except InvalidInput as exc:
         raise InvalidInput(f"{name} must be a number or a sequence of {size} numbers, got {value!r}") from exc
     if array.ndim == 0:
         array = np.full(size, float(array))

@@ -115,10 +115,12 @@ class Trajectory:
         check_memory(self._bytes_per_sample() * (count + 2), f"sampling {self.name!r} ({self.duration:g} s) every "
                      f"dt = {step:g} s ({count + 1:,} samples)", "use a larger dt")
         grid = np.arange(count + 1, dtype=float) * step
-        if self.duration - grid[-1] > 1e-9 * max(step, self.duration):
-            grid = np.append(grid, self.duration)
-        else:
+        # the end is within rounding of the last multiple of dt, or added; t = 0 is always kept (a dt
+        # beyond the duration gives [0, duration])
+        if count > 0 and self.duration - grid[-1] <= 1e-9 * max(step, self.duration):
             grid[-1] = self.duration
+        elif self.duration > 0.0:
+            grid = np.append(grid, self.duration)
         return grid
 
     def _bytes_per_sample(self) -> float:

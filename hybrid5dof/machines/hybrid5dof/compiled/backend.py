@@ -18,7 +18,12 @@ from ....errors import SimulationDiverged
 from ..params import JOINT_NAMES
 from .problem import Plan, Unsupported, plan
 
-__all__ = ["BACKEND", "CompiledBackend"]
+#: Why the compiled kernel does not take a closed-loop semi-implicit Euler run.
+CLOSED_LOOP_EULER = ("the closed-loop machine with semi-implicit Euler: the kernel steps it in φ, the Pinocchio path "
+                     "in the tree's coordinates, and the two first-order steps differ by O(dt) (2e-3 rad over 1 s "
+                     "of the saddle at 1 ms); RK4 agrees")
+
+__all__ = ["BACKEND", "CLOSED_LOOP_EULER", "CompiledBackend"]
 
 Array = NDArray[np.float64]
 
@@ -37,8 +42,10 @@ class CompiledBackend:
         self._pending: tuple[tuple[Any, ...], Plan] | None = None
 
     def why_not(self, robot: Any, plant: Any, controller: Any, *, closed_loop: bool = False,
-                disturbance: Any = None, **_: Any) -> str | None:
+                disturbance: Any = None, integrator: str = "rk4", **_: Any) -> str | None:
         """``None`` if the compiled loop reproduces this run, else what is not supported (one sentence)."""
+        if closed_loop and integrator != "rk4":
+            return CLOSED_LOOP_EULER
         try:
             setup = plan(robot, plant, controller, closed_loop=closed_loop, disturbance=disturbance)
         except Unsupported as exc:

@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 from ...._checks import as_finite_float
 from ....errors import InvalidInput, SimulationDiverged
 from ..params import Params
-from .backend import _arguments, raise_status
+from .backend import CLOSED_LOOP_EULER, _arguments, raise_status
 from .layout import parameter_vector
 from .problem import Unsupported, friction_row, plan
 
@@ -161,6 +161,14 @@ def simulate_batch(robot: Any, trajectory: Any, controller: Any, dt: float = 1e-
         raise InvalidInput(f"plants must be a non-empty list of hybrid5dof.Params, got {plants!r:.80}")
     dt, n_steps, hold = _check_run(trajectory, controller, dt, duration, integrator, control_period)
     threshold = as_finite_float(divergence_threshold, "divergence_threshold")
+    if not threshold > 0.0:
+        raise InvalidInput(f"divergence_threshold must be > 0 (SI), got {divergence_threshold!r}")
+    if closed_loop and integrator != "rk4":
+        raise InvalidInput(f"simulate_batch cannot run this: {CLOSED_LOOP_EULER}")
+    if closed_loop and hasattr(controller, "plant_params"):  # as simulate: the rotors have no place on the screws
+        raise InvalidInput(f"the {controller.name} adds motor rotors to the joints of a serial plant; closed_loop=True "
+                           "drives the machine's screws, where those rotors have no place. Run it with "
+                           "closed_loop=False")
     try:
         setup = plan(robot, robot, controller, closed_loop=closed_loop, disturbance=None)
     except Unsupported as exc:
