@@ -176,11 +176,15 @@ def simulate(
         raise InvalidInput(f"plant joints {plant.joint_names} differ from the robot's {robot.joint_names}")
     if check_plant is not None:
         check_plant(plant)
-    if closed_loop and plant_for is not None and plant_for(robot) is not robot:
+    name = getattr(controller, "name", type(controller).__name__)
+    if getattr(controller, "requires_closed_loop", False) and not closed_loop:
+        raise InvalidInput(f"the {name} drives the machine's actuators (e.g. the hybrid's screws), which only the "
+                           "closed-loop machine has: run it with closed_loop=True")
+    if closed_loop and hasattr(controller, "plant_params"):
         # a closed-loop machine is driven at its actuators, not at the robot's joints: rotors
         # reflected to the joints have no counterpart there, so the plant would be another machine
         raise InvalidInput(
-            f"the {getattr(controller, 'name', type(controller).__name__)} adds motor rotors to the robot's joints; "
+            f"the {name} adds motor rotors to the robot's joints; "
             "closed_loop=True drives the machine's actuators instead (the hybrid's screws), where those rotors have "
             "no place. Run it with closed_loop=False"
         )

@@ -273,3 +273,21 @@ def test_sampled_cascade_holds_its_commands_between_control_instants():
         assert motor["peak_current_cmd_A"] <= motor["current_limit_A"]
     tau = history.tau
     assert np.array_equal(tau[1::2], tau[0:-1:2])
+
+
+def test_the_drives_run_only_on_the_closed_loop_machine_with_their_inertia():
+    """Once the cascade ran on the serial chain, or on a plant without the reflected rotor and screw inertia."""
+    import hybrid5dof
+    from hybrid5dof.errors import InvalidInput
+    from hybrid5dof.machines.hybrid5dof import drive_control
+
+    robot, path = hybrid5dof.load(), hybrid5dof.trajectory.saddle()
+    cascade = drive_control.actuator_pid(robot, path.joint(0.0).q)
+    with pytest.raises(InvalidInput, match="only the closed-loop machine has: run it with closed_loop=True"):
+        hybrid5dof.simulate(robot, path, cascade, 1e-3, duration=0.02)
+    with pytest.raises(InvalidInput, match="is not the drives' reflected inertia"):
+        hybrid5dof.simulate(robot, path, cascade, 1e-3, duration=0.02, closed_loop=True, plant=robot)
+    built = hybrid5dof.simulate(robot, path, cascade, 1e-3, duration=0.02, closed_loop=True)
+    given = hybrid5dof.simulate(robot, path, cascade, 1e-3, duration=0.02, closed_loop=True,
+                                plant=drive_control.drive_plant(robot.params))
+    np.testing.assert_array_equal(built.q, given.q)  # plant=None builds the drive plant itself

@@ -183,3 +183,18 @@ def test_cli_sweep_json_summary_and_bad_flags(tmp_path, capsys):
     assert main(["study", "sweep", "--param", "L1=abc"]) == 2
     assert "--param 'L1=abc'" in capsys.readouterr().err
     assert main(["study", "sweep", "--param", "L1=0.45", "--out", str(tmp_path / "x.txt")]) == 2
+
+
+def test_drive_controllers_in_a_study_run_on_the_drive_plant_and_the_closed_loop():
+    """Once the study ran the cascade on plants without the drives' inertia (and without the closed loop)."""
+    from hybrid5dof.machines.hybrid5dof import drive_control
+
+    options = {"controllers": ["actuator-pid"], "duration": 0.05, "progress": False, "workers": 1}
+    refused = monte_carlo(1, **options)
+    assert "run it with closed_loop=True" in refused.iloc[0]["error"]
+    table = monte_carlo(1, closed_loop=True, **options)
+    robot, path = hybrid5dof.load(), hybrid5dof.trajectory.saddle()
+    cascade = drive_control.actuator_pid(robot, path.joint(0.0).q)
+    direct = hybrid5dof.simulate(robot, path, cascade, 1e-3, duration=0.05, closed_loop=True,
+                                 plant=drive_control.drive_plant(REFERENCE)).summary()
+    assert table.iloc[0]["max_tool_error_m"] == pytest.approx(direct["max_tool_error_m"], rel=1e-9)

@@ -49,6 +49,14 @@ class ActuatorMap(Protocol):
         """Actuator efforts (n,) that hold the machine still at ``q`` (gravity) [N or N·m]."""
         ...
 
+    def drive_plant(self, robot: Any) -> Any:
+        """``robot`` carrying the drives' reflected inertia (the plant a drive controller needs)."""
+        ...
+
+    def check_drive_plant(self, plant: Any) -> None:
+        """Raise :class:`~hybrid5dof.errors.InvalidInput` if ``plant`` lacks the drives' reflected inertia."""
+        ...
+
 
 #: Signals a :class:`DriveLog` keeps per motor: (key, unit, description).
 SIGNALS = (

@@ -85,9 +85,20 @@ class _DriveController(Controller):
         """The drive signals of the last run as History channels (``"drive_voltage"``, …)."""
         return self.log.channels(np.asarray(times, dtype=float))
 
+    #: The drives turn the machine's actuators: ``simulate`` refuses ``closed_loop=False``.
+    requires_closed_loop = True
+
     def plant_for(self, robot: Any) -> Any:
-        """The plant is the caller's (it must carry the drives' reflected inertia); never adds rotors."""
-        return robot
+        """``robot`` with the drives' reflected inertia (the machine's :meth:`ActuatorMap.drive_plant`)."""
+        return self.actuators.drive_plant(robot)
+
+    def check_plant(self, plant: Any) -> None:
+        """Refuse a plant without the drives' reflected inertia (the motors would drive a lighter machine).
+
+        Raises:
+            InvalidInput: see :meth:`ActuatorMap.check_drive_plant`.
+        """
+        self.actuators.check_drive_plant(plant)
 
 
 class DriveCascade(_DriveController):

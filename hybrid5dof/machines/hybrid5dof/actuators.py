@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...drives.drive import DriveBank
+from ...errors import InvalidInput
 from .drive_params import ACTUATOR_NAMES
 from .parallel import check_singularity, screw_forces
 from .params import Params
@@ -56,17 +57,46 @@ class HybridActuators:
     Args:
         params: the parameter set (``L3``; the holding efforts use its closed-loop machine, built
             on first use with :func:`drive_plant_params`).
+        load_plant: ``Params -> robot`` for :meth:`drive_plant` (``hybrid5dof.load``; none: refused).
     """
 
     names: tuple[str, ...] = ACTUATOR_NAMES
 
-    def __init__(self, params: Params) -> None:
+    def __init__(self, params: Params, load_plant: Any = None) -> None:
         self.params = params
         self.L3 = float(params.L3)
+        self._load_plant = load_plant  # Params -> robot (drive_control passes its loader: no import cycle here)
 
     @cached_property
     def _loop(self) -> Any:
         return drive_loop(self.params)
+
+    def drive_plant(self, robot: Any) -> Any:
+        """The hybrid ``robot`` with the drives' reflected inertia as its rotor inertia (``robot`` if it has it)."""
+        params = getattr(robot, "params", None)
+        if not isinstance(params, Params):
+            raise InvalidInput(f"the drives need a hybrid robot (hybrid5dof.load()), got {type(robot).__name__}")
+        if np.allclose(params.rotor_inertia, params.drives.rotor_inertia, rtol=1e-12, atol=0.0):
+            return robot
+        if self._load_plant is None:
+            raise InvalidInput("this actuator map has no plant loader: pass the drive plant as plant= "
+                               "(drive_control.drive_plant(params))")
+        return self._load_plant(drive_plant_params(params))
+
+    def check_drive_plant(self, plant: Any) -> None:
+        """Refuse a plant whose rotor inertia is not the drives' reflected inertia.
+
+        Raises:
+            InvalidInput: naming both (kg, kg·m²) and how to build the right plant.
+        """
+        params = getattr(plant, "params", None)
+        if not isinstance(params, Params):
+            raise InvalidInput(f"the drives need a hybrid plant with Params, got {type(plant).__name__}")
+        if not np.allclose(params.rotor_inertia, params.drives.rotor_inertia, rtol=1e-12, atol=0.0):
+            raise InvalidInput(
+                f"the plant's rotor inertia {list(params.rotor_inertia)} is not the drives' reflected inertia "
+                f"{list(params.drives.rotor_inertia)} (kg on the screws, kg·m² on φ3..φ5): the motors would drive "
+                "another machine. Pass plant=None (simulate builds it) or plant=drive_control.drive_plant(params)")
 
     def _slopes(self, phi2: Any) -> tuple[Any, Any, Any]:
         """``(L3/2) tan φ2``, ``k = L3/(2cos²φ2)`` and ``dk/dφ2 = L3 sin φ2/cos³φ2``."""

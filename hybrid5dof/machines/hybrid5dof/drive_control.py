@@ -46,13 +46,13 @@ def actuator_pid(robot: Any, q0: Any = None, *, feedforward: bool = True) -> Dri
     params = _params_of(robot)
     q = 0.5 * (params.lower + params.upper) if q0 is None else np.asarray(q0, dtype=float)
     q = np.where(np.isfinite(q), q, 0.0)
-    actuators = HybridActuators(params)
+    actuators = HybridActuators(params, load_plant=_load)
     return DriveCascade(robot, actuators, params.drives.bank(), actuators.actuator_inertia(q), feedforward=feedforward)
 
 
 def through_drives(controller: Any, params: Params) -> ThroughDrives:
     """``controller``'s joint efforts commanded as currents of the drives of ``params``."""
-    return ThroughDrives(controller, HybridActuators(params), params.drives.bank())
+    return ThroughDrives(controller, HybridActuators(params, load_plant=_load), params.drives.bank())
 
 
 def check_closed_loop(closed_loop: bool) -> None:
@@ -68,11 +68,15 @@ def check_closed_loop(closed_loop: bool) -> None:
         )
 
 
-def drive_plant(params: Params) -> Any:
-    """The serial robot of :func:`~.actuators.drive_plant_params` (``simulate(..., plant=…, closed_loop=True)``)."""
+def _load(params: Params) -> Any:
     from .serial import load
 
-    return load(drive_plant_params(params))
+    return load(params)
+
+
+def drive_plant(params: Params) -> Any:
+    """The serial robot of :func:`~.actuators.drive_plant_params` (``simulate(..., plant=…, closed_loop=True)``)."""
+    return _load(drive_plant_params(params))
 
 
 def record_drives(history: Any, controller: Any) -> list[dict[str, Any]]:

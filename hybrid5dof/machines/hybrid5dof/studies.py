@@ -28,6 +28,7 @@ from ..._checks import as_finite_float
 from ...errors import InvalidInput, SimulationDiverged
 from ...studies import point_seed, run_study
 from ...studies.executors import error_message
+from .actuators import drive_plant_params
 from .params import REFERENCE, Params
 from .study_plants import DESIGN_NAMES, GAIN_NAMES, design_params, draw_plant
 
@@ -204,6 +205,8 @@ def _simulate_group(robot: Any, path: Any, controller: Any, dt: float, plants: l
         if rows is not None:
             return rows
     with_rotors = getattr(controller, "plant_params", None)
+    if getattr(controller, "requires_closed_loop", False):  # the drives: their reflected inertia on every plant
+        with_rotors = drive_plant_params
     rows = []
     for plant in plants:
         try:
