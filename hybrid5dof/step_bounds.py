@@ -68,9 +68,15 @@ def check_step(controller: Any, integrator: str, dt: float, period: float | None
         return
     name = getattr(controller, "name", type(controller).__name__)
     scheme = f"integrator={integrator!r}" if period is None else "a sampled controller (forward Euler per period)"
+    if period is None:
+        advice = f"use {what} ≤ {_round_down(limit):.3g} s"
+    else:  # a period must also be a multiple of dt: name the largest that is stable
+        multiple = math.floor(limit / dt + 1e-9)
+        advice = (f"use a multiple of dt = {dt:g} s up to {multiple * dt:.6g} s" if multiple >= 1
+                  else f"even one dt = {dt:g} s is too long: use a smaller dt")
     raise InvalidInput(
         f"{what} = {step:g} s is too large for the {name}: its fastest pole ≈ −{controller.fastest_rate:.0f} rad/s "
-        f"diverges with {scheme} beyond {what} = {limit:.4g} s; use {what} ≤ {_round_down(limit):.3g} s"
+        f"diverges with {scheme} beyond {what} = {limit:.4g} s; {advice}"
     )
 
 

@@ -185,7 +185,10 @@ def test_a_step_beyond_the_bound_is_refused_with_the_largest_stable_step(robot):
         simulate(robot, trajectory.saddle(), pid)
     with pytest.raises(InvalidInput, match=r"dt = 0.0002 s .* integrator='semi-implicit-euler' beyond dt = 0.0001786"):
         simulate(robot, trajectory.saddle(), pid, 2e-4, integrator="semi-implicit-euler")
-    with pytest.raises(InvalidInput, match=r"control_period = 0.0002 s .* a sampled controller .* ≤ 0.000178 s"):
+    # a period must be a multiple of dt: the advice names the largest stable one
+    sampled = r"control_period = 0.0002 s .* sampled .* beyond control_period = 0.0001786 s; use a multiple of dt = " \
+              r"0.0001 s up to 0.0001 s"
+    with pytest.raises(InvalidInput, match=sampled):
         simulate(robot, trajectory.saddle(), pid, 1e-4, control_period=2e-4)
     with pytest.raises(InvalidInput, match=r"integrator must be one of \['rk4', 'semi-implicit-euler'\], got 'rk2'"):
         max_stable_step(pid, "rk2")
