@@ -220,7 +220,8 @@ class MachineRobot:
         q, v = fast_pair(q, v, self._shape, self._shape)
         closure, tree, data = self.closed.closure_map, self.closed.model, self._tree_data
         self.closed.closure_map.check_singular(q)
-        q_tree, G = closure.tree_configuration(q), closure.velocity_map(q)
+        zero = np.zeros(self.nv)
+        q_tree, _, _, G = closure.motion_and_map(q, zero, zero)
         G_dot = np.column_stack([(closure.velocity_bias(q, v + e) - closure.velocity_bias(q, v - e)) / 4.0
                                  for e in np.eye(self.nv)])
         C_tree = np.array(pin.computeCoriolisMatrix(tree, data, q_tree, G @ v))
@@ -274,7 +275,10 @@ class MachineRobot:
         tree, data = self.closed.model, self._tree_data
         if frame is not None and not tree.existFrame(frame):
             raise InvalidInput(f"unknown frame {frame!r}; valid frames: {sorted({f.name for f in tree.frames})}")
-        q_tree, G = self.closed.tree_configuration(self.check_q(q)), self.closed.velocity_map(q)
+        q = self.check_q(q)
+        self.closed.closure_map.check_singular(q)
+        zero = np.zeros(self.nv)
+        q_tree, _, _, G = self.closed.closure_map.motion_and_map(q, zero, zero)  # one configuration solve
         frame_id = self._tool_frame_id if frame is None else tree.getFrameId(frame)
         return np.array(pin.computeFrameJacobian(tree, data, q_tree, frame_id, REFERENCE_FRAMES[reference])) @ G
 

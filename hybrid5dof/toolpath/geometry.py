@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from .._checks import as_float_array
 from ..errors import InvalidInput
 
-__all__ = ["ArcMove", "LinearMove", "PathPoint", "unit"]
+__all__ = ["ArcMove", "LinearMove", "PathPoint", "angle_between", "unit"]
 
 Array = NDArray[np.float64]
 
@@ -61,6 +61,11 @@ def unit(vector: Array, name: str) -> Array:
     return v / norm
 
 
+def angle_between(a: Array, b: Array) -> float:
+    """Angle [rad] in [0, π] between unit vectors ``a`` and ``b`` (3,), by atan2 (accurate near 0 and π)."""
+    return math.atan2(float(np.linalg.norm(np.cross(a, b))), float(np.clip(a @ b, -1.0, 1.0)))
+
+
 def _constant(u: Array, value: Array) -> Array:
     return np.broadcast_to(value, (u.size, 3)).copy()
 
@@ -92,9 +97,7 @@ class LinearMove:
     @property
     def turn(self) -> float:
         """Tool-axis turn Θ [rad], in [0, π)."""
-        c = float(np.clip(self.axis_start @ self.axis_end, -1.0, 1.0))
-        s = float(np.linalg.norm(np.cross(self.axis_start, self.axis_end)))
-        return math.atan2(s, c)
+        return angle_between(self.axis_start, self.axis_end)
 
     def _frame(self) -> tuple[Array, float]:
         """Unit vector b ⟂ a0 in the plane of the turn (a(u) = cos(uΘ) a0 + sin(uΘ) b) and Θ."""

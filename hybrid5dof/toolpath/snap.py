@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 
 from .._checks import as_finite_float
 from ..errors import InvalidInput
-from .geometry import SAME_AXIS, ArcMove, LinearMove, unit
+from .geometry import SAME_AXIS, ArcMove, LinearMove, angle_between, unit
 from .path import Move, ToolPath
 
 __all__ = ["MAX_TOLERANCE", "Snapped", "snap_to_direction"]
@@ -53,10 +53,6 @@ class Snapped:
     largest_change: float
 
 
-def _angle(a: Array, b: Array) -> float:
-    return math.atan2(float(np.linalg.norm(np.cross(a, b))), float(a @ b))
-
-
 def _closest(move: LinearMove, d: Array) -> tuple[float, float] | None:
     """(u*, angle) of the interior point of the move's axis arc nearest ``d``, or ``None``."""
     theta = move.turn
@@ -68,7 +64,7 @@ def _closest(move: LinearMove, d: Array) -> tuple[float, float] | None:
     if not 0.0 < along < theta:
         return None
     u = along / theta
-    return u, _angle(move.at(np.array([u])).axis[0], d)
+    return u, angle_between(move.at(np.array([u])).axis[0], d)
 
 
 def snap_to_direction(path: ToolPath, direction: Array, tolerance: float) -> Snapped:
@@ -112,7 +108,7 @@ def snap_to_direction(path: ToolPath, direction: Array, tolerance: float) -> Sna
     if not moves:
         raise InvalidInput(f"with the pole tolerance {tolerance:.3g} rad nothing of {path.name!r} moves: every "
                            "move only turned the tool axis between axes led onto the pole")
-    moved = [_angle(a, _snapped(a, d, tolerance)) for a in path.axes]
+    moved = [angle_between(a, _snapped(a, d, tolerance)) for a in path.axes]
     snapped_points = sum(angle > 0.0 for angle in moved)
     notes = [f"pole tolerance {tolerance:.3g} rad: {snapped_points} programmed axes led onto the pole direction, "
              f"{len(misses)} moves split at their closest approach"]
@@ -123,4 +119,4 @@ def snap_to_direction(path: ToolPath, direction: Array, tolerance: float) -> Sna
 
 def _snapped(axis: Array, d: Array, tolerance: float) -> Array:
     """``d`` when ``axis`` lies within ``tolerance`` of it, else ``axis``."""
-    return d.copy() if _angle(axis, d) <= tolerance else axis
+    return d.copy() if angle_between(axis, d) <= tolerance else axis

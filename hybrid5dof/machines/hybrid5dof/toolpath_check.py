@@ -134,5 +134,6 @@ def _phi4_speed(trajectory: Any, times: Array, step: float) -> Array:
     where ψ is smooth), which averages a nearer miss's swing; the differences follow the swing.
     """
     step = max(step, 1e-15 * max(1.0, float(np.max(np.abs(times)))))
-    ahead, behind = trajectory.joint(times + step).q[:, 3], trajectory.joint(times - step).q[:, 3]
-    return np.maximum(np.abs(ahead - behind) / (2.0 * step), np.abs(trajectory.joint(times).qd[:, 3]))
+    sample = trajectory.joint(np.concatenate([times - step, times, times + step]))  # one evaluation
+    behind, _, ahead = np.split(sample.q[:, 3], 3)
+    return np.maximum(np.abs(ahead - behind) / (2.0 * step), np.abs(np.split(sample.qd[:, 3], 3)[1]))

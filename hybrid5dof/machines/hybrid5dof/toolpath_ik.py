@@ -194,13 +194,7 @@ class ToolPathTrajectory(Trajectory):
             u, plan.u[::-1], plan.psi[::-1])
         ref_phi5 = np.interp(u, plan.u, plan.phi5) if plan.u[-1] >= plan.u[0] else np.interp(
             u, plan.u[::-1], plan.phi5[::-1])
-        best_psi, best_phi5, best_cost = ref_psi.copy(), ref_phi5.copy(), np.full(u.size, np.inf)
-        for s in (1.0, -1.0):
-            psi, phi5 = branch_angles(axis, s)
-            psi, phi5 = unwrap_near(psi, ref_psi), unwrap_near(phi5, ref_phi5)
-            cost = np.abs(psi - ref_psi) + np.abs(phi5 - ref_phi5)
-            better = cost < best_cost
-            best_psi[better], best_phi5[better], best_cost[better] = psi[better], phi5[better], cost[better]
+        best_psi, best_phi5 = _nearest_branch(axis, ref_psi, ref_phi5)
         angle = angle_from_pole(axis)
         pole = angle < POLE
         best_psi[pole] = ref_psi[pole]  # undetermined there: the plan's continuous value
@@ -233,19 +227,13 @@ class ToolPathTrajectory(Trajectory):
             du = u[near][tiny] - u_c
             moved[tiny, 0], moved[tiny, 1] = du * dbx, du * dby
             moved /= np.linalg.norm(moved, axis=1)[:, None]
-            best, cost = np.empty((2, int(near.sum()))), np.full(int(near.sum()), np.inf)
-            for s in (1.0, -1.0):
-                c_psi, c_phi5 = branch_angles(moved, s)
-                c_psi, c_phi5 = unwrap_near(c_psi, ref_psi[near]), unwrap_near(c_phi5, ref_phi5[near])
-                c_cost = np.abs(c_psi - ref_psi[near]) + np.abs(c_phi5 - ref_phi5[near])
-                better = c_cost < cost
-                best[0, better], best[1, better], cost[better] = c_psi[better], c_phi5[better], c_cost[better]
+            line_psi, line_phi5 = _nearest_branch(moved, ref_psi[near], ref_phi5[near])
             on_pole = angle_from_pole(moved) == 0.0  # u = u_c itself: ψ undetermined, the plan's
-            best[0, on_pole] = ref_psi[near][on_pole]
+            line_psi[on_pole] = ref_psi[near][on_pole]
             x = np.clip((np.log10(np.maximum(angle[near], 1e-300)) + 5.0), 0.0, 1.0)  # 0 below 1e-5, 1 at 1e-4
             w = x * x * (3.0 - 2.0 * x)
-            psi[near] = best[0] + w * (psi[near] - best[0])
-            phi5[near] = best[1] + w * (phi5[near] - best[1])
+            psi[near] = line_psi + w * (psi[near] - line_psi)
+            phi5[near] = line_phi5 + w * (phi5[near] - line_phi5)
 
     def _stencil(self, k: int, u: Array) -> tuple[Array, Array, Array, Array, Array]:
         """ψ, Ψ', Ψ'', Φ5', Φ5'' at parameters ``u`` (M,) from cubics through four closed-form samples each.
@@ -292,7 +280,7 @@ class ToolPathTrajectory(Trajectory):
                 # the closed-form rates are ill-conditioned near the pole (a stencil of closed-form
                 # samples there) and singular exactly on the equator (φ5 = ±π, a horizontal axis, where
                 # ∂a/∂ψ ∥ ∂a/∂φ5: NaN); next to the equator they are exact, however large
-                equator = np.abs(math.pi - np.abs(np.angle(np.exp(1j * phi5[rows])))) < _ON_EQUATOR
+                equator = np.abs(math.pi - np.abs(unwrap_near(phi5[rows], 0.0))) < _ON_EQUATOR
                 singular = equator | ~(np.isfinite(psi_d[rows]) & np.isfinite(phi5_d[rows])
                                        & np.isfinite(psi_dd[rows]) & np.isfinite(phi5_dd[rows]))
                 near = rows[(angle_from_pole(axis) < NEAR_POLE) | singular]
@@ -347,3 +335,15 @@ class ToolPathTrajectory(Trajectory):
         times, batched = as_times(t)
         axis = self.motion.motion(times).axis
         return axis if batched else axis[0]
+
+
+def _nearest_branch(axis: Array, ref_psi: Array, ref_phi5: Array) -> tuple[Array, Array]:
+    """(ψ, φ5) (N,) of ``axis`` (N, 3) on the branch, and the turns, nearest the reference values."""
+    best_psi, best_phi5, best_cost = ref_psi.copy(), ref_phi5.copy(), np.full(len(axis), np.inf)
+    for s in (1.0, -1.0):
+        psi, phi5 = branch_angles(axis, s)
+        psi, phi5 = unwrap_near(psi, ref_psi), unwrap_near(phi5, ref_phi5)
+        cost = np.abs(psi - ref_psi) + np.abs(phi5 - ref_phi5)
+        better = cost < best_cost
+        best_psi[better], best_phi5[better], best_cost[better] = psi[better], phi5[better], cost[better]
+    return best_psi, best_phi5
